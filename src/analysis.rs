@@ -1,0 +1,132 @@
+//! What a trajectory says: turning points, frequency, amplitude per cycle, orbit class,
+//! first-integral drift, and the agreement of two trajectories. Works on samples only, so
+//! it treats the ODE's and the engine's trajectories alike.
+
+use crate::trajectory::{Sample, Trajectory};
+
+/// A turning point of a coordinate: its velocity changes sign.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurningPoint {
+    /// Time, s (linear interpolation of the velocity between samples).
+    pub t: f64,
+    /// Coordinate there (cubic Hermite interpolation from positions and velocities).
+    pub value: f64,
+    /// True for a maximum (velocity + → −), false for a minimum.
+    pub maximum: bool,
+}
+
+/// Turning points of a coordinate sampled at `t` with values `q` and velocities `v`.
+/// Samples where the velocity is exactly zero (a body at rest) are skipped.
+pub fn turning_points(t: &[f64], q: &[f64], v: &[f64]) -> Vec<TurningPoint> {
+    let mut points = Vec::new();
+    let mut last: Option<usize> = None;
+    for i in 0..t.len() {
+        if v[i] == 0.0 {
+            continue;
+        }
+        if let Some(j) = last
+            && v[j].signum() != v[i].signum()
+        {
+            let h = t[i] - t[j];
+            let s = v[j] / (v[j] - v[i]);
+            // Hermite basis on [t_j, t_i] with s ∈ [0, 1].
+            let (h00, h10, h01, h11) = (
+                2.0 * s.powi(3) - 3.0 * s * s + 1.0,
+                s.powi(3) - 2.0 * s * s + s,
+                -2.0 * s.powi(3) + 3.0 * s * s,
+                s.powi(3) - s * s,
+            );
+            let value = h00 * q[j] + h10 * h * v[j] + h01 * q[i] + h11 * h * v[i];
+            points.push(TurningPoint { t: t[j] + s * h, value, maximum: v[j] > 0.0 });
+        }
+        last = Some(i);
+    }
+    points
+}
+
+/// Frequency, Hz, from the maxima among `points`: (number of full cycles)/(their span).
+/// `None` with fewer than two maxima.
+pub fn frequency(points: &[TurningPoint]) -> Option<f64> {
+    let maxima: Vec<f64> = points.iter().filter(|p| p.maximum).map(|p| p.t).collect();
+    if maxima.len() < 2 {
+        return None;
+    }
+    Some((maxima.len() - 1) as f64 / (maxima[maxima.len() - 1] - maxima[0]))
+}
+
+/// Successive maxima, m: the amplitude reached at the end of each cycle.
+pub fn maxima(points: &[TurningPoint]) -> Vec<f64> {
+    points.iter().filter(|p| p.maximum).map(|p| p.value).collect()
+}
+
+/// Change of the maximum from one cycle to the next, m.
+pub fn amplitude_per_cycle(points: &[TurningPoint]) -> Vec<f64> {
+    maxima(points).windows(2).map(|w| w[1] - w[0]).collect()
+}
+
+/// Class of a planar orbit about the web's centre (§3.3, [19]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrbitClass {
+    /// The angular momentum about the centre changes sign: the body swings back and forth
+    /// through the central region without circulating (Figure 5a).
+    Box,
+    /// The angular momentum keeps its sign: the body circulates around the centre (5b).
+    Loop,
+}
+
+impl OrbitClass {
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            OrbitClass::Box => "box",
+            OrbitClass::Loop => "loop",
+        }
+    }
+}
+
+/// Box or loop, from the sign of the angular momentum x ẏ − y ẋ over the run, and the net
+/// number of turns about the centre.
+pub fn orbit_class(x: &[f64], y: &[f64], vx: &[f64], vy: &[f64]) -> (OrbitClass, f64) {
+    let momentum: Vec<f64> = (0..x.len()).map(|i| x[i] * vy[i] - y[i] * vx[i]).collect();
+    let sign = momentum.iter().copied().find(|l| *l != 0.0).map(f64::signum).unwrap_or(0.0);
+    let keeps_sign = sign != 0.0 && momentum.iter().all(|l| *l * sign >= 0.0);
+    let mut turns = 0.0;
+    for i in 1..x.len() {
+        let d = (y[i].atan2(x[i]) - y[i - 1].atan2(x[i - 1] )).rem_euclid(std::f64::consts::TAU);
+        turns += if d > std::f64::consts::PI { d - std::f64::consts::TAU } else { d };
+    }
+    let class = if keeps_sign { OrbitClass::Loop } else { OrbitClass::Box };
+    (class, turns / std::f64::consts::TAU)
+}
+
+/// Largest |I(t) − I(0)| of a first integral along a run, in its own units.
+pub fn drift(values: &[f64]) -> f64 {
+    let Some(first) = values.first() else { return 0.0 };
+    values.iter().map(|v| (v - first).abs()).fold(0.0, f64::max)
+}
+
+/// Agreement of two trajectories of the same motion on their common sample times.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Agreement {
+    /// Largest distance between the two bodies' positions, m.
+    pub max_position_error: f64,
+    /// Time of that largest error, s.
+    pub at: f64,
+    /// Number of common samples compared.
+    pub samples: usize,
+}
+
+/// Position error between two trajectories sampled on the same grid.
+pub fn agreement<S: Sample>(a: &Trajectory<S>, b: &Trajectory<S>) -> Agreement {
+    let n = a.samples.len().min(b.samples.len());
+    let mut worst = Agreement { max_position_error: 0.0, at: 0.0, samples: n };
+    for (sa, sb) in a.samples.iter().zip(&b.samples).take(n) {
+        let (pa, pb) = (sa.position(), sb.position());
+        let e = ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2)).sqrt();
+        if e > worst.max_position_error {
+            worst.max_position_error = e;
+            worst.at = sa.time();
+        }
+    }
+    worst
+}

@@ -1,0 +1,9 @@
+//! `whirl`: see `webdyn::cli::whirl`. Parses the flags and turns the result into an exit code.
+
+use clap::Parser;
+use std::process::ExitCode;
+use webdyn::cli::{self, whirl::WhirlArgs};
+
+fn main() -> ExitCode {
+    cli::finish("whirl", cli::whirl::run(WhirlArgs::parse()))
+}

@@ -1,0 +1,124 @@
+//! The command-line programs' shared part: flags common to all three, parsing of flag
+//! values, and the one place where an error becomes a message and an exit code
+//! (0 success, 2 bad input with nothing written, 1 a run that failed after writing what it
+//! had).
+
+pub mod shake;
+pub mod vibrate;
+pub mod whirl;
+
+use crate::record;
+use crate::scene::{Overrides, SceneError};
+use crate::trajectory::{Sample, Trajectory};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Flags every command takes (DESIGN.md, "Contracts").
+#[derive(Debug, Clone, clap::Args)]
+pub struct CommonArgs {
+    /// Scene file (TOML). Flags override the scene; the scene overrides the paper's values.
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+    /// End time of the run, s.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub t_end: Option<f64>,
+    /// Spacing of the output samples, s [default: 0.001].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub sample_dt: Option<f64>,
+    /// Which solver runs the motion.
+    #[arg(long, value_enum, default_value_t = SolverChoice::Ode)]
+    pub solver: SolverChoice,
+    /// Write the trajectory as CSV to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+impl CommonArgs {
+    /// Put the run flags into `overrides`.
+    pub fn overrides(&self, overrides: &mut Overrides) {
+        overrides.number("run.t_end", "--t-end", self.t_end);
+        overrides.number("run.sample_dt", "--sample-dt", self.sample_dt);
+    }
+
+    /// Refuse, before anything runs, an output path that cannot be written.
+    pub fn check_outputs(&self) -> Result<(), CliError> {
+        if let Some(path) = &self.csv {
+            check_output("--csv", path)?;
+        }
+        Ok(())
+    }
+}
+
+/// `--solver`: which solver runs the motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverChoice {
+    /// The paper's reduced ODEs.
+    Ode,
+}
+
+/// Why a command did not succeed.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: a scene value, a flag, an unwritable path. Exit code 2; nothing written.
+    BadInput(String),
+    /// The run failed (non-finite state, solver failure) after writing what it had. Exit 1.
+    RunFailed(String),
+}
+
+impl From<SceneError> for CliError {
+    fn from(e: SceneError) -> Self {
+        CliError::BadInput(e.to_string())
+    }
+}
+
+/// Turn a command's result into its message on stderr and its exit code.
+pub fn finish(program: &str, result: Result<(), CliError>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::BadInput(message)) => {
+            eprintln!("{program}: error: {message}");
+            ExitCode::from(2)
+        }
+        Err(CliError::RunFailed(message)) => {
+            eprintln!("{program}: run failed: {message}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
+    record::check_writable(path).map_err(|e| CliError::BadInput(format!("{flag} {}: cannot write there: {e}", path.display())))
+}
+
+/// Write the CSV if asked for.
+pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Result<(), CliError> {
+    if let Some(path) = &args.csv {
+        record::csv::write(path, trajectory)
+            .map_err(|e| CliError::RunFailed(format!("--csv {}: writing failed: {e}", path.display())))?;
+        println!("wrote {} ({} samples)", path.display(), trajectory.samples.len());
+    }
+    Ok(())
+}
+
+/// After the outputs are written: a failed run is exit code 1.
+pub fn failure<S: Sample>(trajectory: &Trajectory<S>) -> Result<(), CliError> {
+    match &trajectory.end {
+        crate::trajectory::RunEnd::Failed { t, reason } => {
+            Err(CliError::RunFailed(format!("{} solver stopped at t = {t:.6} s: {reason}; the samples before it were written", trajectory.solver)))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Parse a comma-separated list of exactly `count` finite numbers (for `--ic`).
+pub fn parse_list(text: &str, count: usize, names: &str) -> Result<Vec<f64>, String> {
+    let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
+    let values = values.map_err(|_| format!("expected {count} comma-separated numbers {names}, got \"{text}\""))?;
+    if values.len() != count {
+        return Err(format!("expected {count} comma-separated numbers {names}, got {}", values.len()));
+    }
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(format!("expected finite numbers {names}, got \"{text}\""));
+    }
+    Ok(values)
+}

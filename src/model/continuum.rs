@@ -1,0 +1,189 @@
+//! The web of infinitely many strands (§2.3, appendix A): strands from every point
+//! Z = p(cos θ, sin θ) of a hoop of radius p = ℓ₀ + a to the body. The force is central;
+//! we evaluate it three ways — the closed form through elliptic integrals (eqs. 41, 43),
+//! direct quadrature of eq. (22), and the N-string sum of eq. (15) as N grows — and the
+//! tests hold them to each other.
+//!
+//! The stiffness here is a density: k per radian of hoop, N/(m·rad). N strands of
+//! stiffness 2πk/N tend to this web as N → ∞.
+
+use std::f64::consts::PI;
+
+/// A continuum web (appendix A).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuumWeb {
+    /// Spider mass m, kg.
+    pub mass: f64,
+    /// Stiffness density k, N/m per radian of hoop.
+    pub stiffness: f64,
+    /// Natural length ℓ₀ of every strand, m.
+    pub natural_length: f64,
+    /// Pre-stretch a of every strand with the body at the centre, m.
+    pub stretch: f64,
+}
+
+/// Which evaluation of the continuum force to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceEvaluation {
+    /// Eqs. (23) + (41) with elliptic integrals (the corrected (41), docs/paper-notes.md).
+    ClosedForm,
+    /// Adaptive quadrature of eq. (22).
+    Quadrature,
+}
+
+impl ContinuumWeb {
+    /// Eq. (36)'s mass, natural length and pre-stretch with k = 18π × 10⁻² N/m per radian.
+    pub fn paper() -> Self {
+        Self { mass: 0.2e-3, stiffness: 18.0 * PI * 1e-2, natural_length: 0.17, stretch: 0.03 }
+    }
+
+    /// Radius p = ℓ₀ + a of the hoop, m.
+    pub fn hoop_radius(&self) -> f64 {
+        self.natural_length + self.stretch
+    }
+
+    /// Eq. (21): the strands at hoop angle |θ| < ψ are slack with the body at radius r;
+    /// ψ = 0 while all are taut (r ≤ a), rad.
+    pub fn slack_angle(&self, r: f64) -> f64 {
+        let (p, l0) = (self.hoop_radius(), self.natural_length);
+        if r <= self.stretch {
+            return 0.0;
+        }
+        ((p * p + r * r - l0 * l0) / (2.0 * p * r)).clamp(-1.0, 1.0).acos()
+    }
+
+    /// Taut fraction (π − ψ)/π of the hoop at radius r (the `taut` CSV column).
+    pub fn taut_fraction(&self, r: f64) -> f64 {
+        (PI - self.slack_angle(r)) / PI
+    }
+
+    /// Radial component of the force at radius r, N (negative: towards the centre).
+    pub fn radial_force(&self, r: f64, evaluation: ForceEvaluation) -> f64 {
+        if r <= 0.0 {
+            return 0.0;
+        }
+        match evaluation {
+            ForceEvaluation::Quadrature => self.radial_force_quadrature(r),
+            // The elliptic modulus reaches 1 at r = p; outside the hoop use quadrature.
+            ForceEvaluation::ClosedForm if r >= self.hoop_radius() * (1.0 - 1e-9) => self.radial_force_quadrature(r),
+            ForceEvaluation::ClosedForm => self.radial_force_closed_form(r),
+        }
+    }
+
+    /// Eq. (23) with the integral in closed form, N:
+    /// F = −2k((π − ψ)r + p sin ψ + I), and I from the corrected eq. (41):
+    /// I = (ℓ₀/r)[(p − r)F(δ, s) − (p + r)E(δ, s) + 2pr sin θ/√(p² + r² − 2pr cos θ)] from ψ to π,
+    /// s = 2√(pr)/(p + r) (eq. 42). At ψ = 0 this is eq. (43).
+    pub fn radial_force_closed_form(&self, r: f64) -> f64 {
+        let (p, l0, k) = (self.hoop_radius(), self.natural_length, self.stiffness);
+        let psi = self.slack_angle(r);
+        let m = 4.0 * p * r / ((p + r) * (p + r));
+        let complete_k = ellip::ellipk(m).unwrap_or(f64::NAN);
+        let complete_e = ellip::ellipe(m).unwrap_or(f64::NAN);
+        let mut bracket = (p - r) * complete_k - (p + r) * complete_e;
+        if psi > 0.0 {
+            // Lower limit θ = ψ, where p² + r² − 2pr cos ψ = ℓ₀².
+            let sin_delta_sq = ((p + r) * (p + r) * (1.0 - psi.cos()) / (2.0 * l0 * l0)).clamp(0.0, 1.0);
+            let delta = sin_delta_sq.sqrt().asin();
+            let incomplete_f = ellip::ellipf(delta, m).unwrap_or(f64::NAN);
+            let incomplete_e = ellip::ellipeinc(delta, m).unwrap_or(f64::NAN);
+            bracket -= (p - r) * incomplete_f - (p + r) * incomplete_e + 2.0 * p * r * psi.sin() / l0;
+        }
+        let integral = l0 / r * bracket;
+        -2.0 * k * ((PI - psi) * r + p * psi.sin() + integral)
+    }
+
+    /// Eq. (22) by adaptive Simpson quadrature over the taut arc [ψ, π], N.
+    pub fn radial_force_quadrature(&self, r: f64) -> f64 {
+        let (p, l0, k) = (self.hoop_radius(), self.natural_length, self.stiffness);
+        let psi = self.slack_angle(r);
+        let integrand = |theta: f64| {
+            let along = r - p * theta.cos();
+            let length = (p * p + r * r - 2.0 * r * p * theta.cos()).sqrt();
+            along - l0 * along / length
+        };
+        -2.0 * k * adaptive_simpson(&integrand, psi, PI, 1e-14)
+    }
+
+    /// Eq. (15) for `n` strands of stiffness 2πk/n at hoop angles 2πj/n, with the body at
+    /// (r, 0): the radial (x) component of the force, N.
+    pub fn radial_force_strings(&self, r: f64, n: usize) -> f64 {
+        let (p, l0) = (self.hoop_radius(), self.natural_length);
+        let k_strand = 2.0 * PI * self.stiffness / n as f64;
+        (1..=n)
+            .map(|j| {
+                let angle = 2.0 * PI * j as f64 / n as f64;
+                let (zx, zy) = (p * angle.cos() - r, p * angle.sin());
+                let length = zx.hypot(zy);
+                k_strand * (length - l0).max(0.0) * zx / length
+            })
+            .sum()
+    }
+
+    /// The force on the body at (x, y), N, from the closed form.
+    pub fn force_vector(&self, x: f64, y: f64) -> [f64; 2] {
+        let r = x.hypot(y);
+        if r == 0.0 {
+            return [0.0, 0.0];
+        }
+        let f = self.radial_force(r, ForceEvaluation::ClosedForm);
+        [f * x / r, f * y / r]
+    }
+
+    /// Elastic energy ∫ ½k{|XZ| − ℓ₀}₊² dθ over the hoop at radius r, J (quadrature).
+    pub fn potential(&self, r: f64) -> f64 {
+        let (p, l0, k) = (self.hoop_radius(), self.natural_length, self.stiffness);
+        let psi = self.slack_angle(r);
+        let integrand = |theta: f64| {
+            let stretch = ((p * p + r * r - 2.0 * r * p * theta.cos()).sqrt() - l0).max(0.0);
+            stretch * stretch
+        };
+        k * adaptive_simpson(&integrand, psi, PI, 1e-16)
+    }
+
+    /// The small-r stiffness F ≈ −κ r, N/m, from expanding eq. (43) with eq. (40):
+    /// κ = 2πk(1 − ℓ₀/(2p)). This agrees with eq. (37)'s A = κ/m; eq. (44) as printed,
+    /// 2k(π − ℓ₀/(2p)), lacks a factor π on its second term (docs/paper-notes.md).
+    pub fn small_r_stiffness(&self) -> f64 {
+        2.0 * PI * self.stiffness * (1.0 - self.natural_length / (2.0 * self.hoop_radius()))
+    }
+
+    /// Eq. (44) as printed: 2k(π − ℓ₀/(2p)), N/m.
+    pub fn paper_small_r_stiffness(&self) -> f64 {
+        2.0 * self.stiffness * (PI - self.natural_length / (2.0 * self.hoop_radius()))
+    }
+
+    /// Eq. (37): A = κ/m, 1/s².
+    pub fn small_r_rate(&self) -> f64 {
+        self.small_r_stiffness() / self.mass
+    }
+
+    /// Frequency of small radial oscillations about the circular orbit of eq. (38), Hz:
+    /// V''(r*) = 4A, so f = (1/2π)√(4A) = √A/π, independent of the angular momentum.
+    /// The paper prints (1/2π)√(2A) (docs/paper-notes.md).
+    pub fn radial_frequency(&self) -> f64 {
+        (4.0 * self.small_r_rate()).sqrt() / (2.0 * PI)
+    }
+}
+
+/// Adaptive Simpson quadrature of `f` over [a, b] to absolute tolerance `tol`.
+pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
+    if b <= a {
+        return 0.0;
+    }
+    fn step(f: &dyn Fn(f64) -> f64, a: f64, b: f64, fa: f64, fm: f64, fb: f64, whole: f64, tol: f64, depth: u32) -> f64 {
+        let m = 0.5 * (a + b);
+        let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
+        let (flm, frm) = (f(lm), f(rm));
+        let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+        let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+        let delta = left + right - whole;
+        if depth == 0 || delta.abs() <= 15.0 * tol {
+            return left + right + delta / 15.0;
+        }
+        step(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) + step(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1)
+    }
+    let (fa, fb, fm) = (f(a), f(b), f(0.5 * (a + b)));
+    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+    step(f, a, b, fa, fm, fb, whole, tol, 40)
+}

@@ -1,0 +1,278 @@
+//! Shaking (§2.2, §3.1): the body on two web strands, pumped like a swing.
+//!
+//! Coordinates: x is the body's displacement transverse to the web; the strands are fixed
+//! at (0, ±z₀) and reach the body through legs of length h at angle φ to the vertical
+//! (eqs. 3–5). Within a swing φ is constant; the spider switches it at the turning points
+//! (ẋ = 0), where x is continuous (eq. 14).
+
+use crate::ode::{self, EventAction, Events, OdeEnd, OdeSettings, State};
+use crate::trajectory::{RunEnd, ShakeSample, Solver, Trajectory};
+
+/// The spider's rule for choosing its leg angle from the direction of the swing (§3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strategy {
+    /// φ₋ while ẋ < 0, φ₊ while ẋ > 0 (spider on the right of the web): the amplitude grows
+    /// by 2h(sin φ₊ − sin φ₋) each cycle (eq. 29).
+    Pump,
+    /// The opposite: φ₊ while ẋ < 0, φ₋ while ẋ > 0. The amplitude falls by the same amount
+    /// each cycle until the motion halts at a Filippov pseudo-equilibrium.
+    Damp,
+}
+
+impl Strategy {
+    /// Name used in scene files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Pump => "pump",
+            Strategy::Damp => "damp",
+        }
+    }
+}
+
+/// Parameters of the shaking model (eqs. 3, 25–27).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShakeParams {
+    /// Spider mass m, kg (eq. 25: 0.2 × 10⁻³).
+    pub mass: f64,
+    /// Strand stiffness k, N/m (eq. 27: 18π × 10⁻²).
+    pub stiffness: f64,
+    /// Natural length ℓ₀ of each strand, m (eq. 26: z₀/2).
+    pub natural_length: f64,
+    /// Height z₀ of the strand anchors above and below the body, m (eq. 25: 0.2).
+    pub anchor_height: f64,
+    /// Leg length h, m (eq. 25: 0.025).
+    pub leg_length: f64,
+    /// Leg angle φ₊ to the vertical, rad (Figure 2: 30°).
+    pub phi_plus: f64,
+    /// Leg angle φ₋ to the vertical, rad (Figure 2: 0).
+    pub phi_minus: f64,
+    /// Which posture goes with which direction of swing.
+    pub strategy: Strategy,
+}
+
+impl ShakeParams {
+    /// The paper's parameters (eqs. 25–27) with Figure 2's postures and the pumping strategy.
+    pub fn paper() -> Self {
+        Self {
+            mass: 0.2e-3,
+            stiffness: 18.0 * std::f64::consts::PI * 1e-2,
+            natural_length: 0.1,
+            anchor_height: 0.2,
+            leg_length: 0.025,
+            phi_plus: 30f64.to_radians(),
+            phi_minus: 0.0,
+            strategy: Strategy::Pump,
+        }
+    }
+
+    /// Eq. (5): length ℓ of each strand, m, with the body at x and the legs at angle φ.
+    pub fn strand_length(&self, x: f64, phi: f64) -> f64 {
+        let (h, z0) = (self.leg_length, self.anchor_height);
+        (x - h * phi.sin()).hypot(z0 - h * phi.cos())
+    }
+
+    /// Eq. (9): the web's force m ẍ on the body, N. Both strands pull; the model assumes
+    /// they are always taut (checked by the scene loader: z₀ − h cos φ > ℓ₀).
+    pub fn force(&self, x: f64, phi: f64) -> f64 {
+        let length = self.strand_length(x, phi);
+        -2.0 * self.stiffness * (x - self.leg_length * phi.sin()) * (length - self.natural_length) / length
+    }
+
+    /// Eq. (10): energy ½mẋ² + k(ℓ − ℓ₀)², J, a first integral within each swing.
+    pub fn energy(&self, x: f64, vx: f64, phi: f64) -> f64 {
+        let stretch = self.strand_length(x, phi) - self.natural_length;
+        0.5 * self.mass * vx * vx + self.stiffness * stretch * stretch
+    }
+
+    /// Centre of the swing with posture φ, m: the equilibrium x = h sin φ (§3.1).
+    pub fn swing_centre(&self, phi: f64) -> f64 {
+        self.leg_length * phi.sin()
+    }
+
+    /// Small-amplitude frequency about x = h sin φ, Hz, from linearising eq. (9) exactly:
+    /// f = (1/2π) √(2k(1 − ℓ₀/(z₀ − h cos φ))/m). Eq. (24) is its limit h → 0
+    /// (docs/paper-notes.md).
+    pub fn small_amplitude_frequency(&self, phi: f64) -> f64 {
+        let rest_length = self.anchor_height - self.leg_length * phi.cos();
+        let omega_sq = 2.0 * self.stiffness * (1.0 - self.natural_length / rest_length) / self.mass;
+        omega_sq.sqrt() / std::f64::consts::TAU
+    }
+
+    /// Eq. (24) as printed, Hz: (1/2π) √(2k(z₀ − ℓ₀)/(m z₀)), valid for h ≪ z₀.
+    pub fn paper_frequency(&self) -> f64 {
+        let z0 = self.anchor_height;
+        (2.0 * self.stiffness * (z0 - self.natural_length) / (self.mass * z0)).sqrt() / std::f64::consts::TAU
+    }
+
+    /// Eq. (29), generalised to φ₋ ≠ 0: the amplitude added (pump) or removed (damp) per
+    /// complete oscillation, m: 2h(sin φ₊ − sin φ₋). Exact, not only for small swings,
+    /// because each swing is symmetric about its centre.
+    pub fn amplitude_change_per_cycle(&self) -> f64 {
+        2.0 * (self.swing_centre(self.phi_plus) - self.swing_centre(self.phi_minus))
+    }
+
+    /// Leg angle the strategy uses while the body moves in `direction` (+1 or −1).
+    pub fn posture(&self, direction: f64) -> f64 {
+        match (self.strategy, direction > 0.0) {
+            (Strategy::Pump, true) | (Strategy::Damp, false) => self.phi_plus,
+            (Strategy::Pump, false) | (Strategy::Damp, true) => self.phi_minus,
+        }
+    }
+
+    /// What the strategy does at rest at x (ẋ = 0): the direction it starts to move in
+    /// (+1/−1), or `None` when both postures push the body back onto ẋ = 0 — a Filippov
+    /// pseudo-equilibrium, where the motion stops. `previous` breaks the tie where both
+    /// directions are possible (the body turns back the way it came).
+    pub fn departure(&self, x: f64, previous: f64) -> Option<f64> {
+        let up = self.force(x, self.posture(1.0)) > 0.0;
+        let down = self.force(x, self.posture(-1.0)) < 0.0;
+        match (up, down) {
+            (true, false) => Some(1.0),
+            (false, true) => Some(-1.0),
+            (true, true) => Some(-previous),
+            (false, false) => None,
+        }
+    }
+}
+
+/// Initial state of a shake run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShakeInitial {
+    /// Initial displacement x₀, m (Figure 2: 1 mm).
+    pub x: f64,
+    /// Initial velocity, m/s (Figure 2: 0).
+    pub vx: f64,
+    /// Leg angle at t = 0, rad (Figure 2: φ = 0). Decides the first swing when the body
+    /// starts at rest where either direction is possible.
+    pub phi: f64,
+}
+
+/// A switch of the leg angle at a turning point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Switch {
+    /// Time of the turning point, s.
+    pub t: f64,
+    /// Position of the turning point, m.
+    pub x: f64,
+    /// Leg angle before the switch, rad.
+    pub phi_before: f64,
+    /// Leg angle after the switch, rad.
+    pub phi_after: f64,
+}
+
+/// An ODE run of the shaking model.
+#[derive(Debug, Clone)]
+pub struct ShakeRun {
+    /// Samples at `sample_dt`.
+    pub trajectory: Trajectory<ShakeSample>,
+    /// Every turning point with its switch, located exactly by the solver.
+    pub switches: Vec<Switch>,
+}
+
+/// The turning-point event ẋ = 0 and the strategy's switch there.
+struct TurningPoints<'a> {
+    params: &'a ShakeParams,
+    /// Direction of the current swing (+1/−1).
+    direction: f64,
+    switches: Vec<Switch>,
+}
+
+impl Events<3> for TurningPoints<'_> {
+    fn count(&self) -> usize {
+        1
+    }
+    fn value(&self, _: usize, _: f64, y: &State<3>) -> f64 {
+        y[1]
+    }
+    fn on_event(&mut self, _: usize, t: f64, y: &State<3>) -> EventAction<3> {
+        match self.params.departure(y[0], self.direction) {
+            None => EventAction::Stop,
+            Some(direction) => {
+                self.direction = direction;
+                let phi_after = self.params.posture(direction);
+                self.switches.push(Switch { t, x: y[0], phi_before: y[2], phi_after });
+                // At the turning point ẋ = 0 exactly; the dense output gives ~1e-16.
+                EventAction::Restart(State::<3>::new(y[0], 0.0, phi_after))
+            }
+        }
+    }
+}
+
+/// Integrate eq. (9) with the strategy's switching from `initial` to `t_end`.
+///
+/// The state is (x, ẋ, φ) with φ̇ = 0 between events; at each root of ẋ the strategy picks
+/// the new φ. When the damping strategy reaches its pseudo-equilibrium the run records the
+/// halt and the body stays at rest there (the Filippov solution) until `t_end`.
+pub fn solve(params: &ShakeParams, initial: &ShakeInitial, t_end: f64, settings: &OdeSettings) -> ShakeRun {
+    let mut direction = initial.vx.signum();
+    let mut halted_at_start = false;
+    if initial.vx == 0.0 {
+        // At rest: the strategy decides; the initial posture breaks a tie (the paper starts
+        // Figure 2 at φ = 0, i.e. swinging towards −x).
+        let preferred = if initial.phi == params.posture(1.0) && initial.phi != params.posture(-1.0) { -1.0 } else { 1.0 };
+        match params.departure(initial.x, preferred) {
+            Some(d) => direction = d,
+            None => halted_at_start = true,
+        }
+    }
+    let phi0 = params.posture(direction);
+    let y0 = State::<3>::new(initial.x, initial.vx, phi0);
+    let mut events = TurningPoints { params, direction, switches: Vec::new() };
+    let run = if halted_at_start {
+        ode::OdeRun { t: vec![0.0], y: vec![y0], events: Vec::new(), end: OdeEnd::Stopped { t: 0.0, y: y0 }, steps: 0 }
+    } else {
+        let p = *params;
+        ode::integrate(
+            move |_, y: &State<3>| State::<3>::new(y[1], p.force(y[0], y[2]) / p.mass, 0.0),
+            0.0,
+            y0,
+            t_end,
+            settings,
+            &mut events,
+        )
+    };
+    let mut samples: Vec<ShakeSample> =
+        run.t.iter().zip(&run.y).map(|(&t, y)| ShakeSample { t, x: y[0], vx: y[1], phi: y[2] }).collect();
+    let end = match run.end {
+        OdeEnd::Completed => RunEnd::Completed,
+        OdeEnd::Stopped { t, y } => {
+            // The Filippov solution rests at x with the posture that balances the web there.
+            let x = y[0];
+            let phi = (x / params.leg_length).clamp(-1.0, 1.0).asin();
+            let mut k = samples.len();
+            loop {
+                let ts = k as f64 * settings.sample_dt;
+                if ts > t_end * (1.0 + 1e-12) {
+                    break;
+                }
+                if ts >= t {
+                    samples.push(ShakeSample { t: ts, x, vx: 0.0, phi });
+                }
+                k += 1;
+            }
+            RunEnd::Halted { t, position: x }
+        }
+        other => other.run_end(),
+    };
+    ShakeRun {
+        trajectory: Trajectory { solver: Solver::Ode, sample_dt: settings.sample_dt, samples, end },
+        switches: events.switches,
+    }
+}
+
+/// Largest relative change of the energy (10) within any one swing (a stretch of samples
+/// with the same leg angle): zero for the exact solution, so a measure of solver error.
+pub fn energy_drift_within_swings(params: &ShakeParams, trajectory: &Trajectory<ShakeSample>) -> f64 {
+    let samples = &trajectory.samples;
+    let mut worst: f64 = 0.0;
+    let mut start = 0;
+    for i in 1..=samples.len() {
+        if i == samples.len() || samples[i].phi != samples[start].phi {
+            let energies: Vec<f64> = samples[start..i].iter().map(|s| params.energy(s.x, s.vx, s.phi)).collect();
+            let scale = energies[0].abs().max(f64::MIN_POSITIVE);
+            worst = worst.max(crate::analysis::drift(&energies) / scale);
+            start = i;
+        }
+    }
+    worst
+}

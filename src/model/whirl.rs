@@ -1,0 +1,317 @@
+//! Whirling (§3.2): the body hangs from a massless leg of length ℓ whose top, the pivot,
+//! circles at radius b with angular speed ω in the plane z = 0 (eq. 30) — a parametrically
+//! forced spherical pendulum.
+//!
+//! Two formulations: the paper's angles (θ, ζ) of eqs. (31)–(32), singular at sin θ = 0,
+//! and the body's position relative to the pivot in Cartesian coordinates with the leg's
+//! tension as a Lagrange multiplier, which has no singularity. Both share [`WhirlParams`].
+
+use crate::ode::{self, NoEvents, OdeSettings, State};
+use crate::trajectory::{Solver, Trajectory, WhirlSample};
+use nalgebra::{Matrix4, Vector3};
+use std::f64::consts::PI;
+
+/// Parameters of the whirling model (eq. 34).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WhirlParams {
+    /// Gravitational acceleration g, m/s² (eq. 34: 9.8).
+    pub gravity: f64,
+    /// Length ℓ of the load-bearing leg, m (eq. 34: 0.05).
+    pub leg_length: f64,
+    /// Radius b of the pivot's circle, m (eq. 34: ℓ/2).
+    pub pivot_radius: f64,
+    /// Angular speed ω of the pivot, rad/s (Figure 4: 5, 9, 12).
+    pub omega: f64,
+}
+
+impl WhirlParams {
+    /// Eq. (34) with the given ω.
+    pub fn paper(omega: f64) -> Self {
+        Self { gravity: 9.8, leg_length: 0.05, pivot_radius: 0.025, omega }
+    }
+
+    /// Pivot position P = (b cos ωt, b sin ωt, 0), m.
+    pub fn pivot(&self, t: f64) -> [f64; 2] {
+        let psi = self.omega * t;
+        [self.pivot_radius * psi.cos(), self.pivot_radius * psi.sin()]
+    }
+
+    /// Eq. (30): the body's position (x, y, z), m, from the angles at time t.
+    pub fn position(&self, t: f64, theta: f64, zeta: f64) -> [f64; 3] {
+        let [px, py] = self.pivot(t);
+        let azimuth = self.omega * t + zeta;
+        let l = self.leg_length;
+        [px + l * theta.sin() * azimuth.cos(), py + l * theta.sin() * azimuth.sin(), -l * theta.cos()]
+    }
+
+    /// Eqs. (31)–(32) solved for (θ̈, ζ̈), rad/s², at state (θ, θ̇, ζ, ζ̇).
+    /// Eq. (32) divides by sin θ: singular when the body is straight below the pivot.
+    pub fn angular_acceleration(&self, theta: f64, theta_dot: f64, zeta: f64, zeta_dot: f64) -> (f64, f64) {
+        let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
+        let spin = w + zeta_dot;
+        let theta_dd = spin * spin * theta.cos() * theta.sin() + b * w * w * theta.cos() * zeta.cos() / l - g * theta.sin() / l;
+        let zeta_dd = -(2.0 * l * spin * theta_dot * theta.cos() + b * w * w * zeta.sin()) / (l * theta.sin());
+        (theta_dd, zeta_dd)
+    }
+
+    /// Right-hand side of the Cartesian formulation, state (r, ṙ) with r = C − P:
+    /// r̈ = −g ẑ − a_P + λ r, λ = −(|ṙ|² + r·(−g ẑ − a_P))/|r|² keeps |r| = ℓ.
+    pub fn cartesian_rhs(&self, t: f64, y: &State<6>) -> State<6> {
+        let r = Vector3::new(y[0], y[1], y[2]);
+        let v = Vector3::new(y[3], y[4], y[5]);
+        let [px, py] = self.pivot(t);
+        // Pivot acceleration a_P = −ω² P; the body feels −a_P in the pivot's frame.
+        let w2 = self.omega * self.omega;
+        let applied = Vector3::new(w2 * px, w2 * py, -self.gravity);
+        let lambda = -(v.norm_squared() + r.dot(&applied)) / r.norm_squared();
+        let a = applied + lambda * r;
+        State::<6>::new(v[0], v[1], v[2], a[0], a[1], a[2])
+    }
+
+    /// Jacobi integral per unit mass, J/kg, from the angles: the Lagrangian has no explicit
+    /// time dependence in the frame rotating with the pivot, so
+    /// J = ½ℓ²(θ̇² + ζ̇² sin²θ) − ½ω²|s_⊥|² − gℓ cos θ is conserved, where s_⊥ is the body's
+    /// horizontal position in that frame (docs/paper-notes.md).
+    pub fn jacobi(&self, theta: f64, theta_dot: f64, zeta: f64, zeta_dot: f64) -> f64 {
+        let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
+        let sx = b + l * theta.sin() * zeta.cos();
+        let sy = l * theta.sin() * zeta.sin();
+        0.5 * l * l * (theta_dot * theta_dot + zeta_dot * zeta_dot * theta.sin().powi(2))
+            - 0.5 * w * w * (sx * sx + sy * sy)
+            - g * l * theta.cos()
+    }
+
+    /// Residual of eq. (31) at a relative equilibrium (θ̇ = ζ̇ = 0, ζ fixed), m/s²·m:
+    /// −ℓω² cos θ sin θ − bω² cos θ cos ζ + g sin θ.
+    pub fn equilibrium_residual(&self, theta: f64, zeta: f64) -> f64 {
+        let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
+        -l * w * w * theta.cos() * theta.sin() - b * w * w * theta.cos() * zeta.cos() + g * theta.sin()
+    }
+
+    /// θ₊ ∈ (0, π/2): the co-rotating relative equilibrium with ζ = 0 (§3.2), rad.
+    pub fn theta_plus(&self) -> f64 {
+        bisect(|th| self.equilibrium_residual(th, 0.0), 1e-12, PI / 2.0 - 1e-12)
+    }
+
+    /// θ₋ ∈ (π/2, π): the relative equilibrium with ζ = π above the pivot plane, rad.
+    pub fn theta_minus(&self) -> f64 {
+        bisect(|th| self.equilibrium_residual(th, PI), PI / 2.0 + 1e-12, PI - 1e-12)
+    }
+
+    /// Relative equilibria with ζ = π and θ ∈ (0, π/2), rad: the pair born in the
+    /// saddle-node of eq. (33); empty below the fold.
+    pub fn fold_pair(&self) -> Vec<f64> {
+        roots(|th| self.equilibrium_residual(th, PI), 1e-9, PI / 2.0 - 1e-9, 20_000)
+    }
+
+    /// Eq. (33): ω above which the pair exists (b < ℓ), rad/s:
+    /// √(g/ℓ) [1 − (b/ℓ)^{2/3}]^{−3/4}.
+    pub fn fold_omega_formula(&self) -> f64 {
+        let ratio = self.pivot_radius / self.leg_length;
+        (self.gravity / self.leg_length).sqrt() * (1.0 - ratio.powf(2.0 / 3.0)).powf(-0.75)
+    }
+
+    /// The fold located numerically: the smallest ω at which [`WhirlParams::fold_pair`] is
+    /// non-empty, found by bisection on ω to `tolerance` rad/s.
+    pub fn fold_omega_numerical(&self, tolerance: f64) -> f64 {
+        let has_pair = |w: f64| !WhirlParams { omega: w, ..*self }.fold_pair().is_empty();
+        let (mut lo, mut hi) = ((self.gravity / self.leg_length).sqrt(), 2.0 * self.fold_omega_formula());
+        while hi - lo > tolerance {
+            let mid = 0.5 * (lo + hi);
+            if has_pair(mid) { hi = mid } else { lo = mid }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Jacobian of eqs. (31)–(32) in (θ, θ̇, ζ, ζ̇) at a relative equilibrium, by central
+    /// differences.
+    pub fn linearisation(&self, theta: f64, zeta: f64) -> Matrix4<f64> {
+        let f = |s: [f64; 4]| {
+            let (a, b) = self.angular_acceleration(s[0], s[1], s[2], s[3]);
+            [s[1], a, s[3], b]
+        };
+        let base = [theta, 0.0, zeta, 0.0];
+        let mut jac = Matrix4::zeros();
+        for j in 0..4 {
+            let h = 1e-6;
+            let (mut plus, mut minus) = (base, base);
+            plus[j] += h;
+            minus[j] -= h;
+            let (fp, fm) = (f(plus), f(minus));
+            for i in 0..4 {
+                jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+            }
+        }
+        jac
+    }
+
+    /// Largest real part of the linearisation's eigenvalues at a relative equilibrium,
+    /// 1/s: ≈ 0 (a centre, linearly stable: the system is Hamiltonian) or > 0 (unstable).
+    pub fn growth_rate(&self, theta: f64, zeta: f64) -> f64 {
+        self.linearisation(theta, zeta).complex_eigenvalues().iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Initial state (θ, θ̇, ζ, ζ̇) of a whirl run, rad and rad/s (Figure 4's captions).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WhirlInitial {
+    /// θ(0), rad.
+    pub theta: f64,
+    /// θ̇(0), rad/s.
+    pub theta_dot: f64,
+    /// ζ(0), rad.
+    pub zeta: f64,
+    /// ζ̇(0), rad/s.
+    pub zeta_dot: f64,
+}
+
+impl WhirlInitial {
+    /// Figure 4a/4b: (0.04, 0.01, 0.01, 0.05).
+    pub fn figure_4ab() -> Self {
+        Self { theta: 0.04, theta_dot: 0.01, zeta: 0.01, zeta_dot: 0.05 }
+    }
+    /// Figure 4c: (0.02, 0.07, −0.05, 0.01).
+    pub fn figure_4c() -> Self {
+        Self { theta: 0.02, theta_dot: 0.07, zeta: -0.05, zeta_dot: 0.01 }
+    }
+}
+
+/// Which equations a whirl run integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Formulation {
+    /// Eqs. (31)–(32) in (θ, θ̇, ζ, ζ̇); fails if the body passes under the pivot.
+    Angles,
+    /// Cartesian position relative to the pivot with the leg as a constraint; no singularity.
+    Cartesian,
+}
+
+/// Angles and their rates from the relative position r = C − P and velocity ṙ at time t.
+pub fn angles_from_relative(params: &WhirlParams, t: f64, r: Vector3<f64>, v: Vector3<f64>) -> (f64, f64, f64, f64) {
+    let horizontal = r.x.hypot(r.y);
+    let theta = horizontal.atan2(-r.z);
+    let azimuth = r.y.atan2(r.x);
+    let zeta = wrap_angle(azimuth - params.omega * t);
+    // θ̇ and the azimuth rate from the velocity's components along e_θ and e_φ.
+    let (s, c) = azimuth.sin_cos();
+    let e_theta = Vector3::new(theta.cos() * c, theta.cos() * s, theta.sin());
+    let length = r.norm();
+    let theta_dot = v.dot(&e_theta) / length;
+    let azimuth_dot = if horizontal > 0.0 { (r.x * v.y - r.y * v.x) / (horizontal * horizontal) } else { 0.0 };
+    (theta, theta_dot, zeta, azimuth_dot - params.omega)
+}
+
+/// Wrap an angle to (−π, π], rad.
+pub fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = (angle + PI).rem_euclid(2.0 * PI) - PI;
+    if wrapped <= -PI { wrapped + 2.0 * PI } else { wrapped }
+}
+
+/// Integrate the whirl from `initial` to `t_end` in the chosen formulation.
+pub fn solve(
+    params: &WhirlParams,
+    initial: &WhirlInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+    formulation: Formulation,
+) -> Trajectory<WhirlSample> {
+    let p = *params;
+    let (samples, end) = match formulation {
+        Formulation::Angles => {
+            let y0 = State::<4>::new(initial.theta, initial.theta_dot, initial.zeta, initial.zeta_dot);
+            let run = ode::integrate(
+                move |_, y: &State<4>| {
+                    let (a, b) = p.angular_acceleration(y[0], y[1], y[2], y[3]);
+                    State::<4>::new(y[1], a, y[3], b)
+                },
+                0.0,
+                y0,
+                t_end,
+                settings,
+                &mut NoEvents,
+            );
+            let samples = run
+                .t
+                .iter()
+                .zip(&run.y)
+                .map(|(&t, y)| WhirlSample {
+                    t,
+                    position: p.position(t, y[0], y[2]),
+                    theta: y[0],
+                    theta_dot: y[1],
+                    zeta: wrap_angle(y[2]),
+                    zeta_dot: y[3],
+                    pivot: p.pivot(t),
+                })
+                .collect();
+            (samples, run.end.run_end())
+        }
+        Formulation::Cartesian => {
+            let [x, y, z] = p.position(0.0, initial.theta, initial.zeta);
+            let [px, py] = p.pivot(0.0);
+            let r = Vector3::new(x - px, y - py, z);
+            let v = relative_velocity(params, initial);
+            let y0 = State::<6>::new(r.x, r.y, r.z, v.x, v.y, v.z);
+            let run = ode::integrate(move |t, y: &State<6>| p.cartesian_rhs(t, y), 0.0, y0, t_end, settings, &mut NoEvents);
+            let samples = run
+                .t
+                .iter()
+                .zip(&run.y)
+                .map(|(&t, y)| {
+                    let r = Vector3::new(y[0], y[1], y[2]);
+                    let v = Vector3::new(y[3], y[4], y[5]);
+                    let (theta, theta_dot, zeta, zeta_dot) = angles_from_relative(&p, t, r, v);
+                    let pivot = p.pivot(t);
+                    WhirlSample { t, position: [pivot[0] + r.x, pivot[1] + r.y, r.z], theta, theta_dot, zeta, zeta_dot, pivot }
+                })
+                .collect();
+            (samples, run.end.run_end())
+        }
+    };
+    Trajectory { solver: Solver::Ode, sample_dt: settings.sample_dt, samples, end }
+}
+
+/// Velocity of the body relative to the pivot, m/s, from the initial angles and rates:
+/// the time derivative of ℓ(sin θ cos φ, sin θ sin φ, −cos θ) with φ = ωt + ζ at t = 0.
+pub fn relative_velocity(params: &WhirlParams, initial: &WhirlInitial) -> Vector3<f64> {
+    let l = params.leg_length;
+    let (theta, azimuth) = (initial.theta, initial.zeta);
+    let azimuth_dot = params.omega + initial.zeta_dot;
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca) = azimuth.sin_cos();
+    Vector3::new(
+        l * (ct * ca * initial.theta_dot - st * sa * azimuth_dot),
+        l * (ct * sa * initial.theta_dot + st * ca * azimuth_dot),
+        l * st * initial.theta_dot,
+    )
+}
+
+/// Root of `f` in [lo, hi] by bisection (f(lo) and f(hi) of opposite signs).
+fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let f_lo = f(lo);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) > 0.0) == (f_lo > 0.0) { lo = mid } else { hi = mid }
+        if hi - lo < 1e-15 {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// All sign changes of `f` on a uniform grid of `n` cells in [lo, hi], refined by bisection.
+fn roots(f: impl Fn(f64) -> f64, lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let step = (hi - lo) / n as f64;
+    let mut found = Vec::new();
+    let mut a = lo;
+    let mut fa = f(a);
+    for i in 1..=n {
+        let b = lo + i as f64 * step;
+        let fb = f(b);
+        if fa.signum() != fb.signum() {
+            found.push(bisect(&f, a, b));
+        }
+        a = b;
+        fa = fb;
+    }
+    found
+}

@@ -1,0 +1,526 @@
+//! Scene files (TOML) → validated parameters, once, at the edge.
+//!
+//! Every key defaults to the paper's value, unknown keys are errors, and every invalid
+//! value is refused with a [`SceneError`] naming where it came from (the file, or the flag
+//! that overrode it), the key and the allowed range. Command-line flags override the
+//! scene; the scene overrides the paper's defaults.
+
+use crate::model::continuum::ContinuumWeb;
+use crate::model::shake::{ShakeInitial, ShakeParams, Strategy};
+use crate::model::vibrate::{StrandWeb, VibrateInitial, Web};
+use crate::model::whirl::{WhirlInitial, WhirlParams};
+use crate::ode::OdeSettings;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A value refused at the edge: where it came from, which key, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError {
+    /// The scene file, or the flag that set the value.
+    pub origin: String,
+    /// The key, as `table.key`.
+    pub key: String,
+    /// What is wrong, with the allowed range.
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "{}: {}", self.origin, self.message)
+        } else {
+            write!(f, "{}: {}: {}", self.origin, self.key, self.message)
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// Which of the three motions a scene describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Motion {
+    /// §2.2/§3.1, the `shake` command.
+    Shake,
+    /// §3.2, the `whirl` command.
+    Whirl,
+    /// §2.3/§3.3, the `vibrate` command.
+    Vibrate,
+}
+
+impl Motion {
+    /// The command (and scene `motion` value) of this motion.
+    pub fn name(self) -> &'static str {
+        match self {
+            Motion::Shake => "shake",
+            Motion::Whirl => "whirl",
+            Motion::Vibrate => "vibrate",
+        }
+    }
+}
+
+/// Time span, sampling and accuracy of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// End time, s (> 0).
+    pub t_end: f64,
+    /// Sample spacing of the trajectory, s (0 < sample_dt ≤ t_end; DESIGN: 0.001).
+    pub sample_dt: f64,
+    /// ODE relative tolerance (0 < rtol < 1; default 1e-10).
+    pub rtol: f64,
+    /// ODE absolute tolerance (> 0; default 1e-12).
+    pub atol: f64,
+    /// Engine step, s, if the scene or `--dt` sets one.
+    pub engine_dt: Option<f64>,
+}
+
+impl RunSettings {
+    /// The ODE side's settings.
+    pub fn ode(&self) -> OdeSettings {
+        OdeSettings { rtol: self.rtol, atol: self.atol, sample_dt: self.sample_dt, max_step: f64::INFINITY }
+    }
+}
+
+/// A validated shake scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShakeScene {
+    /// Name used for recordings (`shake-<name>`).
+    pub name: String,
+    /// Run settings.
+    pub run: RunSettings,
+    /// Model parameters.
+    pub params: ShakeParams,
+    /// Initial state.
+    pub initial: ShakeInitial,
+}
+
+/// A validated whirl scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WhirlScene {
+    /// Name used for recordings (`whirl-<name>`).
+    pub name: String,
+    /// Run settings.
+    pub run: RunSettings,
+    /// Model parameters.
+    pub params: WhirlParams,
+    /// Initial state.
+    pub initial: WhirlInitial,
+}
+
+/// A validated vibrate scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VibrateScene {
+    /// Name used for recordings (`vibrate-<name>`).
+    pub name: String,
+    /// Run settings.
+    pub run: RunSettings,
+    /// The web.
+    pub web: Web,
+    /// Initial state.
+    pub initial: VibrateInitial,
+}
+
+// ---- the file format: every field optional, unknown keys refused ----
+
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    motion: Option<String>,
+    name: Option<String>,
+    /// Free text for people reading the scene; not used by the program.
+    #[serde(rename = "description")]
+    _description: Option<String>,
+    run: Option<RawRun>,
+    shake: Option<RawShake>,
+    whirl: Option<RawWhirl>,
+    vibrate: Option<RawVibrate>,
+}
+
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRun {
+    t_end: Option<f64>,
+    sample_dt: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    engine_dt: Option<f64>,
+}
+
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawShake {
+    strategy: Option<String>,
+    mass: Option<f64>,
+    stiffness: Option<f64>,
+    natural_length: Option<f64>,
+    anchor_height: Option<f64>,
+    leg_length: Option<f64>,
+    phi_plus_deg: Option<f64>,
+    phi_minus_deg: Option<f64>,
+    x0: Option<f64>,
+    v0: Option<f64>,
+    phi0_deg: Option<f64>,
+}
+
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWhirl {
+    gravity: Option<f64>,
+    leg_length: Option<f64>,
+    pivot_radius: Option<f64>,
+    omega: Option<f64>,
+    initial: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVibrate {
+    web: Option<String>,
+    strings: Option<i64>,
+    mass: Option<f64>,
+    stiffness: Option<f64>,
+    natural_length: Option<f64>,
+    stretch: Option<f64>,
+    anchors: Option<Vec<Vec<f64>>>,
+    strand_stiffness: Option<Vec<f64>>,
+    initial: Option<Vec<f64>>,
+}
+
+/// Values set on the command line, each with the flag that set it (for error messages).
+#[derive(Debug, Default, Clone)]
+pub struct Overrides {
+    values: BTreeMap<&'static str, (String, OverrideValue)>,
+}
+
+#[derive(Debug, Clone)]
+enum OverrideValue {
+    Number(f64),
+    Text(String),
+    List(Vec<f64>),
+}
+
+impl Overrides {
+    /// Set `key` (as `table.key`) to a number from `flag`.
+    pub fn number(&mut self, key: &'static str, flag: &str, value: Option<f64>) {
+        if let Some(v) = value {
+            self.values.insert(key, (flag.to_string(), OverrideValue::Number(v)));
+        }
+    }
+    /// Set `key` to a string from `flag`.
+    pub fn text(&mut self, key: &'static str, flag: &str, value: Option<String>) {
+        if let Some(v) = value {
+            self.values.insert(key, (flag.to_string(), OverrideValue::Text(v)));
+        }
+    }
+    /// Set `key` to a list of numbers from `flag`.
+    pub fn list(&mut self, key: &'static str, flag: &str, value: Option<Vec<f64>>) {
+        if let Some(v) = value {
+            self.values.insert(key, (flag.to_string(), OverrideValue::List(v)));
+        }
+    }
+    fn flag(&self, key: &str) -> Option<&str> {
+        self.values.get(key).map(|(flag, _)| flag.as_str())
+    }
+    fn get_number(&self, key: &str) -> Option<f64> {
+        match self.values.get(key) {
+            Some((_, OverrideValue::Number(v))) => Some(*v),
+            _ => None,
+        }
+    }
+    fn get_text(&self, key: &str) -> Option<String> {
+        match self.values.get(key) {
+            Some((_, OverrideValue::Text(v))) => Some(v.clone()),
+            _ => None,
+        }
+    }
+    fn get_list(&self, key: &str) -> Option<Vec<f64>> {
+        match self.values.get(key) {
+            Some((_, OverrideValue::List(v))) => Some(v.clone()),
+            _ => None,
+        }
+    }
+}
+
+/// Reads values with their origin, and checks them against their allowed ranges.
+struct Checker<'a> {
+    file: Option<&'a Path>,
+    overrides: &'a Overrides,
+}
+
+impl Checker<'_> {
+    fn origin(&self, key: &str) -> String {
+        match (self.overrides.flag(key), self.file) {
+            (Some(flag), _) => flag.to_string(),
+            (None, Some(file)) => file.display().to_string(),
+            (None, None) => "defaults".to_string(),
+        }
+    }
+
+    fn error(&self, key: &str, message: String) -> SceneError {
+        SceneError { origin: self.origin(key), key: key.to_string(), message }
+    }
+
+    /// A number that must be finite and satisfy `allowed` (described by `range`).
+    fn number(&self, key: &str, file_value: Option<f64>, default: f64, range: &str, allowed: impl Fn(f64) -> bool) -> Result<f64, SceneError> {
+        let value = self.overrides.get_number(key).or(file_value).unwrap_or(default);
+        if !value.is_finite() || !allowed(value) {
+            return Err(self.error(key, format!("{value} is not allowed; expected a finite number in {range}")));
+        }
+        Ok(value)
+    }
+
+    fn positive(&self, key: &str, file_value: Option<f64>, default: f64) -> Result<f64, SceneError> {
+        self.number(key, file_value, default, "(0, ∞)", |v| v > 0.0)
+    }
+
+    fn text(&self, key: &str, file_value: Option<String>, default: &str) -> String {
+        self.overrides.get_text(key).or(file_value).unwrap_or_else(|| default.to_string())
+    }
+
+    fn list(&self, key: &str, file_value: Option<Vec<f64>>, default: &[f64], names: &str) -> Result<Vec<f64>, SceneError> {
+        let value = self.overrides.get_list(key).or(file_value).unwrap_or_else(|| default.to_vec());
+        if value.len() != default.len() {
+            return Err(self.error(key, format!("expected {} numbers ({names}), got {}", default.len(), value.len())));
+        }
+        if let Some(bad) = value.iter().find(|v| !v.is_finite()) {
+            return Err(self.error(key, format!("{bad} is not allowed; expected finite numbers ({names})")));
+        }
+        Ok(value)
+    }
+}
+
+/// Parse a scene file's text; `file` names it in errors.
+fn parse(file: &Path, text: &str) -> Result<RawScene, SceneError> {
+    toml::from_str::<RawScene>(text).map_err(|e| SceneError {
+        origin: file.display().to_string(),
+        key: String::new(),
+        message: e.to_string().trim_end().replace('\n', "\n  "),
+    })
+}
+
+/// Read and parse a scene file, refusing a scene written for another command.
+fn read(file: Option<&Path>, motion: Motion) -> Result<RawScene, SceneError> {
+    let Some(path) = file else { return Ok(RawScene::default()) };
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        origin: path.display().to_string(),
+        key: String::new(),
+        message: format!("cannot read the scene file: {e}"),
+    })?;
+    let raw = parse(path, &text)?;
+    let origin = path.display().to_string();
+    if let Some(m) = &raw.motion
+        && m != motion.name()
+    {
+        return Err(SceneError {
+            origin,
+            key: "motion".into(),
+            message: format!("\"{m}\" is a scene for another command; this is `{}` (expected motion = \"{}\")", motion.name(), motion.name()),
+        });
+    }
+    let others: [(&str, bool); 3] =
+        [("shake", raw.shake.is_some()), ("whirl", raw.whirl.is_some()), ("vibrate", raw.vibrate.is_some())];
+    if let Some((table, _)) = others.iter().find(|(table, present)| *present && *table != motion.name()) {
+        return Err(SceneError {
+            origin,
+            key: format!("[{table}]"),
+            message: format!("this table belongs to the `{table}` command; a `{}` scene takes [run] and [{}]", motion.name(), motion.name()),
+        });
+    }
+    Ok(raw)
+}
+
+fn scene_name(raw: &RawScene, file: Option<&Path>, default: &str) -> String {
+    raw.name
+        .clone()
+        .or_else(|| file.and_then(|f| f.file_stem()).map(|s| s.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| default.to_string())
+}
+
+fn run_settings(c: &Checker, raw: Option<RawRun>, default_t_end: f64) -> Result<RunSettings, SceneError> {
+    let raw = raw.unwrap_or_default();
+    let t_end = c.positive("run.t_end", raw.t_end, default_t_end)?;
+    let sample_dt = c.number("run.sample_dt", raw.sample_dt, 1e-3, &format!("(0, t_end = {t_end}]"), |v| v > 0.0 && v <= t_end)?;
+    let rtol = c.number("run.rtol", raw.rtol, 1e-10, "[1e-14, 1e-2]", |v| (1e-14..=1e-2).contains(&v))?;
+    let atol = c.number("run.atol", raw.atol, 1e-12, "(0, 1e-2]", |v| v > 0.0 && v <= 1e-2)?;
+    let engine_dt = match c.overrides.get_number("run.engine_dt").or(raw.engine_dt) {
+        None => None,
+        Some(v) => Some(c.number("run.engine_dt", Some(v), v, &format!("(0, sample_dt = {sample_dt}]"), |v| v > 0.0 && v <= sample_dt)?),
+    };
+    Ok(RunSettings { t_end, sample_dt, rtol, atol, engine_dt })
+}
+
+/// Load a shake scene (`file` = None: Figure 2's pumping case) and apply `overrides`.
+pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeScene, SceneError> {
+    let raw = read(file, Motion::Shake)?;
+    let c = Checker { file, overrides };
+    let paper = ShakeParams::paper();
+    let s = raw.shake.clone().unwrap_or_default();
+    let strategy = match c.text("shake.strategy", s.strategy, "pump").as_str() {
+        "pump" => Strategy::Pump,
+        "damp" => Strategy::Damp,
+        other => return Err(c.error("shake.strategy", format!("\"{other}\" is not a strategy; expected \"pump\" or \"damp\""))),
+    };
+    let angle = |key: &str, v: Option<f64>, default: f64| {
+        c.number(key, v, default, "[0, 90) degrees", |d| (0.0..90.0).contains(&d)).map(f64::to_radians)
+    };
+    let params = ShakeParams {
+        mass: c.positive("shake.mass", s.mass, paper.mass)?,
+        stiffness: c.positive("shake.stiffness", s.stiffness, paper.stiffness)?,
+        natural_length: c.positive("shake.natural_length", s.natural_length, paper.natural_length)?,
+        anchor_height: c.positive("shake.anchor_height", s.anchor_height, paper.anchor_height)?,
+        leg_length: c.positive("shake.leg_length", s.leg_length, paper.leg_length)?,
+        phi_plus: angle("shake.phi_plus_deg", s.phi_plus_deg, 30.0)?,
+        phi_minus: angle("shake.phi_minus_deg", s.phi_minus_deg, 0.0)?,
+        strategy,
+    };
+    if params.leg_length >= params.anchor_height {
+        return Err(c.error(
+            "shake.leg_length",
+            format!("{} is not allowed; the legs must be shorter than the anchor height: (0, anchor_height = {})", params.leg_length, params.anchor_height),
+        ));
+    }
+    // §3.1 assumes both strands taut throughout; the shortest they get is z₀ − h cos φ.
+    for (key, phi) in [("shake.phi_plus_deg", params.phi_plus), ("shake.phi_minus_deg", params.phi_minus)] {
+        let shortest = params.anchor_height - params.leg_length * phi.cos();
+        if shortest <= params.natural_length {
+            return Err(c.error(
+                key,
+                format!(
+                    "with this posture the strands go slack (shortest length z0 − h cos φ = {shortest:.4} m ≤ natural_length = {} m), \
+                     but the model assumes they stay taut; need z0 − h cos φ > natural_length",
+                    params.natural_length
+                ),
+            ));
+        }
+    }
+    let initial = ShakeInitial {
+        x: c.number("shake.x0", s.x0, 0.001, "[-anchor_height, anchor_height]", |v| v.abs() <= params.anchor_height)?,
+        vx: c.number("shake.v0", s.v0, 0.0, "(-∞, ∞)", |_| true)?,
+        phi: c.number("shake.phi0_deg", s.phi0_deg, params.phi_minus.to_degrees(), "[0, 90) degrees", |d| (0.0..90.0).contains(&d))?.to_radians(),
+    };
+    let default_name = format!("fig2-{}", strategy.name());
+    let run = run_settings(&c, raw.run.clone(), 0.5)?;
+    Ok(ShakeScene { name: scene_name(&raw, file, &default_name), run, params, initial })
+}
+
+/// Load a whirl scene (`file` = None: eq. (34), ω = 9, Figure 4a/4b's initial condition,
+/// 20 s) and apply `overrides`.
+pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlScene, SceneError> {
+    let raw = read(file, Motion::Whirl)?;
+    let c = Checker { file, overrides };
+    let w = raw.whirl.clone().unwrap_or_default();
+    let paper = WhirlParams::paper(9.0);
+    let params = WhirlParams {
+        gravity: c.number("whirl.gravity", w.gravity, paper.gravity, "[0, ∞)", |v| v >= 0.0)?,
+        leg_length: c.positive("whirl.leg_length", w.leg_length, paper.leg_length)?,
+        pivot_radius: c.number("whirl.pivot_radius", w.pivot_radius, paper.pivot_radius, "[0, ∞)", |v| v >= 0.0)?,
+        omega: c.number("whirl.omega", w.omega, paper.omega, "[0, ∞) rad/s", |v| v >= 0.0)?,
+    };
+    let f = WhirlInitial::figure_4ab();
+    let ic = c.list("whirl.initial", w.initial, &[f.theta, f.theta_dot, f.zeta, f.zeta_dot], "theta, theta_dot, zeta, zeta_dot")?;
+    if !(0.0..=PI).contains(&ic[0]) {
+        return Err(c.error("whirl.initial", format!("theta = {} is not allowed; expected theta in [0, π] rad", ic[0])));
+    }
+    let initial = WhirlInitial { theta: ic[0], theta_dot: ic[1], zeta: ic[2], zeta_dot: ic[3] };
+    let default_name = format!("omega{}", params.omega);
+    let run = run_settings(&c, raw.run.clone(), 20.0)?;
+    Ok(WhirlScene { name: scene_name(&raw, file, &default_name), run, params, initial })
+}
+
+/// Load a vibrate scene (`file` = None: Figure 5a, three strings, eq. (36), 3 s) and apply
+/// `overrides`.
+pub fn load_vibrate(file: Option<&Path>, overrides: &Overrides) -> Result<VibrateScene, SceneError> {
+    let raw = read(file, Motion::Vibrate)?;
+    let c = Checker { file, overrides };
+    let v = raw.vibrate.clone().unwrap_or_default();
+    let paper = StrandWeb::paper();
+    let mass = c.positive("vibrate.mass", v.mass, paper.mass)?;
+    let stiffness = c.positive("vibrate.stiffness", v.stiffness, paper.stiffness[0])?;
+    let natural_length = c.positive("vibrate.natural_length", v.natural_length, paper.natural_length)?;
+    let kind = c.text("vibrate.web", v.web.clone(), "regular");
+    let web = match kind.as_str() {
+        "regular" | "continuum" => {
+            // a > 0 is the model's assumption that the web is pre-stretched (§2.3).
+            let stretch = c.positive("vibrate.stretch", v.stretch, 0.03)?;
+            if kind == "continuum" {
+                Web::Continuum(ContinuumWeb { mass, stiffness, natural_length, stretch })
+            } else {
+                let strings = match c.overrides.get_number("vibrate.strings").map(|s| s as i64).or(v.strings) {
+                    None => 3,
+                    Some(n) if (1..=100_000).contains(&n) => n as usize,
+                    Some(n) => return Err(c.error("vibrate.strings", format!("{n} is not allowed; expected a whole number of strands in [1, 100000]"))),
+                };
+                Web::Strands(StrandWeb::regular(strings, mass, stiffness, natural_length, stretch))
+            }
+        }
+        "points" => {
+            let Some(points) = v.anchors.clone() else {
+                return Err(c.error("vibrate.anchors", "web = \"points\" needs anchors = [[x, y], ...] (at least one strand)".into()));
+            };
+            if points.is_empty() {
+                return Err(c.error("vibrate.anchors", "expected at least one strand, got none".into()));
+            }
+            let mut anchors = Vec::with_capacity(points.len());
+            for (j, p) in points.iter().enumerate() {
+                if p.len() != 2 || !p.iter().all(|v| v.is_finite()) {
+                    return Err(c.error("vibrate.anchors", format!("anchor {j} = {p:?}: expected two finite numbers [x, y] in m")));
+                }
+                // Every strand must be taut with the spider at the centre of the web (§2.3).
+                let distance = p[0].hypot(p[1]);
+                if distance <= natural_length {
+                    return Err(c.error(
+                        "vibrate.anchors",
+                        format!("anchor {j} is {distance:.4} m from the centre: every anchor must lie farther than natural_length = {natural_length} m so the web is pre-stretched"),
+                    ));
+                }
+                anchors.push([p[0], p[1]]);
+            }
+            let strand_stiffness = match v.strand_stiffness.clone() {
+                None => vec![stiffness; anchors.len()],
+                Some(list) if list.len() == anchors.len() && list.iter().all(|k| k.is_finite() && *k > 0.0) => list,
+                Some(list) => {
+                    return Err(c.error(
+                        "vibrate.strand_stiffness",
+                        format!("expected {} finite numbers in (0, ∞) N/m, one per anchor; got {list:?}", anchors.len()),
+                    ));
+                }
+            };
+            Web::Strands(StrandWeb { mass, natural_length, anchors, stiffness: strand_stiffness })
+        }
+        other => return Err(c.error("vibrate.web", format!("\"{other}\" is not a web; expected \"regular\", \"points\" or \"continuum\""))),
+    };
+    let f = VibrateInitial::figure_5a();
+    let ic = c.list("vibrate.initial", v.initial, &[f.x, f.vx, f.y, f.vy], "x, vx, y, vy")?;
+    let initial = VibrateInitial { x: ic[0], vx: ic[1], y: ic[2], vy: ic[3] };
+    if let Web::Continuum(w) = &web
+        && initial.x.hypot(initial.y) >= w.hoop_radius()
+    {
+        return Err(c.error("vibrate.initial", format!("the body must start inside the hoop: |(x, y)| < natural_length + stretch = {} m", w.hoop_radius())));
+    }
+    let run = run_settings(&c, raw.run.clone(), 3.0)?;
+    let default_name = match &web {
+        Web::Continuum(_) => "continuum".to_string(),
+        Web::Strands(w) => format!("strings{}", w.strand_count()),
+    };
+    Ok(VibrateScene { name: scene_name(&raw, file, &default_name), run, web, initial })
+}
+
+/// The scene files shipped in `scenes/`, with the motion each is for.
+pub fn shipped_scenes() -> Vec<(PathBuf, Motion)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    [
+        ("fig2-pump.toml", Motion::Shake),
+        ("fig2-damp.toml", Motion::Shake),
+        ("fig4a.toml", Motion::Whirl),
+        ("fig4b.toml", Motion::Whirl),
+        ("fig4c.toml", Motion::Whirl),
+        ("fig5a.toml", Motion::Vibrate),
+        ("fig5b.toml", Motion::Vibrate),
+        ("continuum.toml", Motion::Vibrate),
+    ]
+    .into_iter()
+    .map(|(f, m)| (dir.join(f), m))
+    .collect()
+}
