@@ -37,7 +37,11 @@ pub fn turning_points(t: &[f64], q: &[f64], v: &[f64]) -> Vec<TurningPoint> {
                 s.powi(3) - s * s,
             );
             let value = h00 * q[j] + h10 * h * v[j] + h01 * q[i] + h11 * h * v[i];
-            points.push(TurningPoint { t: t[j] + s * h, value, maximum: v[j] > 0.0 });
+            points.push(TurningPoint {
+                t: t[j] + s * h,
+                value,
+                maximum: v[j] > 0.0,
+            });
         }
         last = Some(i);
     }
@@ -56,7 +60,11 @@ pub fn frequency(points: &[TurningPoint]) -> Option<f64> {
 
 /// Successive maxima, m: the amplitude reached at the end of each cycle.
 pub fn maxima(points: &[TurningPoint]) -> Vec<f64> {
-    points.iter().filter(|p| p.maximum).map(|p| p.value).collect()
+    points
+        .iter()
+        .filter(|p| p.maximum)
+        .map(|p| p.value)
+        .collect()
 }
 
 /// Change of the maximum from one cycle to the next, m.
@@ -84,24 +92,37 @@ impl OrbitClass {
     }
 }
 
-/// Box or loop, from the sign of the angular momentum x ẏ − y ẋ over the run, and the net
-/// number of turns about the centre.
-pub fn orbit_class(x: &[f64], y: &[f64], vx: &[f64], vy: &[f64]) -> (OrbitClass, f64) {
+/// Box or loop, from the sign of the angular momentum x ẏ − y ẋ over the run; also the
+/// number of times it changes sign.
+pub fn orbit_class(x: &[f64], y: &[f64], vx: &[f64], vy: &[f64]) -> (OrbitClass, usize) {
     let momentum: Vec<f64> = (0..x.len()).map(|i| x[i] * vy[i] - y[i] * vx[i]).collect();
-    let sign = momentum.iter().copied().find(|l| *l != 0.0).map(f64::signum).unwrap_or(0.0);
-    let keeps_sign = sign != 0.0 && momentum.iter().all(|l| *l * sign >= 0.0);
-    let mut turns = 0.0;
-    for i in 1..x.len() {
-        let d = (y[i].atan2(x[i]) - y[i - 1].atan2(x[i - 1] )).rem_euclid(std::f64::consts::TAU);
-        turns += if d > std::f64::consts::PI { d - std::f64::consts::TAU } else { d };
+    let sign = momentum
+        .iter()
+        .copied()
+        .find(|l| *l != 0.0)
+        .map(f64::signum)
+        .unwrap_or(0.0);
+    let mut reversals = 0;
+    let mut current = sign;
+    for l in &momentum {
+        if *l != 0.0 && l.signum() != current {
+            reversals += 1;
+            current = l.signum();
+        }
     }
-    let class = if keeps_sign { OrbitClass::Loop } else { OrbitClass::Box };
-    (class, turns / std::f64::consts::TAU)
+    let class = if sign != 0.0 && reversals == 0 {
+        OrbitClass::Loop
+    } else {
+        OrbitClass::Box
+    };
+    (class, reversals)
 }
 
 /// Largest |I(t) − I(0)| of a first integral along a run, in its own units.
 pub fn drift(values: &[f64]) -> f64 {
-    let Some(first) = values.first() else { return 0.0 };
+    let Some(first) = values.first() else {
+        return 0.0;
+    };
     values.iter().map(|v| (v - first).abs()).fold(0.0, f64::max)
 }
 
@@ -119,10 +140,15 @@ pub struct Agreement {
 /// Position error between two trajectories sampled on the same grid.
 pub fn agreement<S: Sample>(a: &Trajectory<S>, b: &Trajectory<S>) -> Agreement {
     let n = a.samples.len().min(b.samples.len());
-    let mut worst = Agreement { max_position_error: 0.0, at: 0.0, samples: n };
+    let mut worst = Agreement {
+        max_position_error: 0.0,
+        at: 0.0,
+        samples: n,
+    };
     for (sa, sb) in a.samples.iter().zip(&b.samples).take(n) {
         let (pa, pb) = (sa.position(), sb.position());
-        let e = ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2)).sqrt();
+        let e =
+            ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2)).sqrt();
         if e > worst.max_position_error {
             worst.max_position_error = e;
             worst.at = sa.time();

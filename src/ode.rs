@@ -8,13 +8,13 @@
 //! both (a turning point can fall in the first step, and the leg angle is switched
 //! there). Events are still located on the solver's own dense output, by Brent's method.
 
+use crate::trajectory::RunEnd;
 use differential_equations::control::ControlFlag;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::ode::{ODE, solve_ode};
 use differential_equations::prelude::ExplicitRungeKutta;
 use differential_equations::solout::Solout;
 use differential_equations::solution::Solution;
-use crate::trajectory::RunEnd;
 use nalgebra::SVector;
 
 /// A state vector of `N` components.
@@ -35,7 +35,12 @@ pub struct OdeSettings {
 
 impl Default for OdeSettings {
     fn default() -> Self {
-        Self { rtol: 1e-10, atol: 1e-12, sample_dt: 1e-3, max_step: f64::INFINITY }
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+            sample_dt: 1e-3,
+            max_step: f64::INFINITY,
+        }
     }
 }
 
@@ -93,8 +98,14 @@ impl<const N: usize> OdeEnd<N> {
     pub fn run_end(&self) -> RunEnd {
         match self {
             OdeEnd::Completed | OdeEnd::Stopped { .. } => RunEnd::Completed,
-            OdeEnd::NonFinite { t } => RunEnd::Failed { t: *t, reason: "the state became non-finite".into() },
-            OdeEnd::SolverFailed { t, message } => RunEnd::Failed { t: *t, reason: message.clone() },
+            OdeEnd::NonFinite { t } => RunEnd::Failed {
+                t: *t,
+                reason: "the state became non-finite".into(),
+            },
+            OdeEnd::SolverFailed { t, message } => RunEnd::Failed {
+                t: *t,
+                reason: message.clone(),
+            },
         }
     }
 }
@@ -182,7 +193,15 @@ impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
     }
 
     /// Brent's method on `g_index(t, y(t))` over `[a, b]` with `g(a) * g(b) < 0`.
-    fn locate<I>(&self, index: usize, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, interp: &mut I) -> f64
+    fn locate<I>(
+        &self,
+        index: usize,
+        mut a: f64,
+        mut b: f64,
+        mut fa: f64,
+        mut fb: f64,
+        interp: &mut I,
+    ) -> f64
     where
         I: Interpolation<f64, State<N>> + ?Sized,
     {
@@ -229,7 +248,10 @@ impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
                 } else {
                     let q0 = fa / fc;
                     let r = fb / fc;
-                    (s * (2.0 * m * q0 * (q0 - r) - (b - a) * (r - 1.0)), (q0 - 1.0) * (r - 1.0) * (s - 1.0))
+                    (
+                        s * (2.0 * m * q0 * (q0 - r) - (b - a) * (r - 1.0)),
+                        (q0 - 1.0) * (r - 1.0) * (s - 1.0),
+                    )
                 };
                 if p > 0.0 {
                     q = -q;
@@ -307,15 +329,26 @@ impl<const N: usize, E: Events<N>> Solout<f64, State<N>> for GridSolout<'_, N, E
         };
         let y_event = interp.interpolate(t_event).unwrap_or(*y_curr);
         self.emit_until(t_event, t_event, &y_event, interp);
-        self.run.events.push(LocatedEvent { index, t: t_event, y: y_event });
+        self.run.events.push(LocatedEvent {
+            index,
+            t: t_event,
+            y: y_event,
+        });
         match self.events.on_event(index, t_event, &y_event) {
             EventAction::Stop => {
-                self.run.end = OdeEnd::Stopped { t: t_event, y: y_event };
+                self.run.end = OdeEnd::Stopped {
+                    t: t_event,
+                    y: y_event,
+                };
                 ControlFlag::Terminate
             }
             EventAction::Restart(y_new) => {
                 for i in 0..self.events.count() {
-                    self.last_g[i] = if i == index { 0.0 } else { self.events.value(i, t_event, &y_new) };
+                    self.last_g[i] = if i == index {
+                        0.0
+                    } else {
+                        self.events.value(i, t_event, &y_new)
+                    };
                 }
                 ControlFlag::ModifyState(t_event, y_new)
             }
@@ -348,14 +381,23 @@ where
         t_end,
         events,
         last_g: vec![0.0; count],
-        run: OdeRun { t: Vec::new(), y: Vec::new(), events: Vec::new(), end: OdeEnd::Completed, steps: 0 },
+        run: OdeRun {
+            t: Vec::new(),
+            y: Vec::new(),
+            events: Vec::new(),
+            end: OdeEnd::Completed,
+            steps: 0,
+        },
     };
     if !y0.iter().all(|v| v.is_finite()) {
         solout.run.end = OdeEnd::NonFinite { t: t0 };
         return solout.run;
     }
     let system = RhsFn(rhs);
-    let mut method = ExplicitRungeKutta::dop853().rtol(settings.rtol).atol(settings.atol).max_steps(50_000_000);
+    let mut method = ExplicitRungeKutta::dop853()
+        .rtol(settings.rtol)
+        .atol(settings.atol)
+        .max_steps(50_000_000);
     if settings.max_step.is_finite() {
         method = method.h_max(settings.max_step);
     }
@@ -364,7 +406,10 @@ where
     if let Err(error) = result {
         let t = run.t.last().copied().unwrap_or(t0);
         if !matches!(run.end, OdeEnd::NonFinite { .. }) {
-            run.end = OdeEnd::SolverFailed { t, message: format!("{error}") };
+            run.end = OdeEnd::SolverFailed {
+                t,
+                message: format!("{error}"),
+            };
         }
     }
     run

@@ -79,7 +79,12 @@ pub struct RunSettings {
 impl RunSettings {
     /// The ODE side's settings.
     pub fn ode(&self) -> OdeSettings {
-        OdeSettings { rtol: self.rtol, atol: self.atol, sample_dt: self.sample_dt, max_step: f64::INFINITY }
+        OdeSettings {
+            rtol: self.rtol,
+            atol: self.atol,
+            sample_dt: self.sample_dt,
+            max_step: f64::INFINITY,
+        }
     }
 }
 
@@ -205,19 +210,22 @@ impl Overrides {
     /// Set `key` (as `table.key`) to a number from `flag`.
     pub fn number(&mut self, key: &'static str, flag: &str, value: Option<f64>) {
         if let Some(v) = value {
-            self.values.insert(key, (flag.to_string(), OverrideValue::Number(v)));
+            self.values
+                .insert(key, (flag.to_string(), OverrideValue::Number(v)));
         }
     }
     /// Set `key` to a string from `flag`.
     pub fn text(&mut self, key: &'static str, flag: &str, value: Option<String>) {
         if let Some(v) = value {
-            self.values.insert(key, (flag.to_string(), OverrideValue::Text(v)));
+            self.values
+                .insert(key, (flag.to_string(), OverrideValue::Text(v)));
         }
     }
     /// Set `key` to a list of numbers from `flag`.
     pub fn list(&mut self, key: &'static str, flag: &str, value: Option<Vec<f64>>) {
         if let Some(v) = value {
-            self.values.insert(key, (flag.to_string(), OverrideValue::List(v)));
+            self.values
+                .insert(key, (flag.to_string(), OverrideValue::List(v)));
         }
     }
     fn flag(&self, key: &str) -> Option<&str> {
@@ -259,33 +267,79 @@ impl Checker<'_> {
     }
 
     fn error(&self, key: &str, message: String) -> SceneError {
-        SceneError { origin: self.origin(key), key: key.to_string(), message }
+        SceneError {
+            origin: self.origin(key),
+            key: key.to_string(),
+            message,
+        }
     }
 
     /// A number that must be finite and satisfy `allowed` (described by `range`).
-    fn number(&self, key: &str, file_value: Option<f64>, default: f64, range: &str, allowed: impl Fn(f64) -> bool) -> Result<f64, SceneError> {
-        let value = self.overrides.get_number(key).or(file_value).unwrap_or(default);
+    fn number(
+        &self,
+        key: &str,
+        file_value: Option<f64>,
+        default: f64,
+        range: &str,
+        allowed: impl Fn(f64) -> bool,
+    ) -> Result<f64, SceneError> {
+        let value = self
+            .overrides
+            .get_number(key)
+            .or(file_value)
+            .unwrap_or(default);
         if !value.is_finite() || !allowed(value) {
-            return Err(self.error(key, format!("{value} is not allowed; expected a finite number in {range}")));
+            return Err(self.error(
+                key,
+                format!("{value} is not allowed; expected a finite number in {range}"),
+            ));
         }
         Ok(value)
     }
 
-    fn positive(&self, key: &str, file_value: Option<f64>, default: f64) -> Result<f64, SceneError> {
+    fn positive(
+        &self,
+        key: &str,
+        file_value: Option<f64>,
+        default: f64,
+    ) -> Result<f64, SceneError> {
         self.number(key, file_value, default, "(0, ∞)", |v| v > 0.0)
     }
 
     fn text(&self, key: &str, file_value: Option<String>, default: &str) -> String {
-        self.overrides.get_text(key).or(file_value).unwrap_or_else(|| default.to_string())
+        self.overrides
+            .get_text(key)
+            .or(file_value)
+            .unwrap_or_else(|| default.to_string())
     }
 
-    fn list(&self, key: &str, file_value: Option<Vec<f64>>, default: &[f64], names: &str) -> Result<Vec<f64>, SceneError> {
-        let value = self.overrides.get_list(key).or(file_value).unwrap_or_else(|| default.to_vec());
+    fn list(
+        &self,
+        key: &str,
+        file_value: Option<Vec<f64>>,
+        default: &[f64],
+        names: &str,
+    ) -> Result<Vec<f64>, SceneError> {
+        let value = self
+            .overrides
+            .get_list(key)
+            .or(file_value)
+            .unwrap_or_else(|| default.to_vec());
         if value.len() != default.len() {
-            return Err(self.error(key, format!("expected {} numbers ({names}), got {}", default.len(), value.len())));
+            return Err(self.error(
+                key,
+                format!(
+                    "expected {} numbers ({names}), got {}",
+                    default.len(),
+                    value.len()
+                ),
+            ));
         }
         if let Some(bad) = value.iter().find(|v| !v.is_finite()) {
-            return Err(self.error(key, format!("{bad} is not allowed; expected finite numbers ({names})")));
+            return Err(self.error(
+                key,
+                format!("{bad} is not allowed; expected finite numbers ({names})"),
+            ));
         }
         Ok(value)
     }
@@ -302,7 +356,9 @@ fn parse(file: &Path, text: &str) -> Result<RawScene, SceneError> {
 
 /// Read and parse a scene file, refusing a scene written for another command.
 fn read(file: Option<&Path>, motion: Motion) -> Result<RawScene, SceneError> {
-    let Some(path) = file else { return Ok(RawScene::default()) };
+    let Some(path) = file else {
+        return Ok(RawScene::default());
+    };
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
         origin: path.display().to_string(),
         key: String::new(),
@@ -316,16 +372,30 @@ fn read(file: Option<&Path>, motion: Motion) -> Result<RawScene, SceneError> {
         return Err(SceneError {
             origin,
             key: "motion".into(),
-            message: format!("\"{m}\" is a scene for another command; this is `{}` (expected motion = \"{}\")", motion.name(), motion.name()),
+            message: format!(
+                "\"{m}\" is a scene for another command; this is `{}` (expected motion = \"{}\")",
+                motion.name(),
+                motion.name()
+            ),
         });
     }
-    let others: [(&str, bool); 3] =
-        [("shake", raw.shake.is_some()), ("whirl", raw.whirl.is_some()), ("vibrate", raw.vibrate.is_some())];
-    if let Some((table, _)) = others.iter().find(|(table, present)| *present && *table != motion.name()) {
+    let others: [(&str, bool); 3] = [
+        ("shake", raw.shake.is_some()),
+        ("whirl", raw.whirl.is_some()),
+        ("vibrate", raw.vibrate.is_some()),
+    ];
+    if let Some((table, _)) = others
+        .iter()
+        .find(|(table, present)| *present && *table != motion.name())
+    {
         return Err(SceneError {
             origin,
             key: format!("[{table}]"),
-            message: format!("this table belongs to the `{table}` command; a `{}` scene takes [run] and [{}]", motion.name(), motion.name()),
+            message: format!(
+                "this table belongs to the `{table}` command; a `{}` scene takes [run] and [{}]",
+                motion.name(),
+                motion.name()
+            ),
         });
     }
     Ok(raw)
@@ -334,21 +404,50 @@ fn read(file: Option<&Path>, motion: Motion) -> Result<RawScene, SceneError> {
 fn scene_name(raw: &RawScene, file: Option<&Path>, default: &str) -> String {
     raw.name
         .clone()
-        .or_else(|| file.and_then(|f| f.file_stem()).map(|s| s.to_string_lossy().into_owned()))
+        .or_else(|| {
+            file.and_then(|f| f.file_stem())
+                .map(|s| s.to_string_lossy().into_owned())
+        })
         .unwrap_or_else(|| default.to_string())
 }
 
-fn run_settings(c: &Checker, raw: Option<RawRun>, default_t_end: f64) -> Result<RunSettings, SceneError> {
+fn run_settings(
+    c: &Checker,
+    raw: Option<RawRun>,
+    default_t_end: f64,
+) -> Result<RunSettings, SceneError> {
     let raw = raw.unwrap_or_default();
     let t_end = c.positive("run.t_end", raw.t_end, default_t_end)?;
-    let sample_dt = c.number("run.sample_dt", raw.sample_dt, 1e-3, &format!("(0, t_end = {t_end}]"), |v| v > 0.0 && v <= t_end)?;
-    let rtol = c.number("run.rtol", raw.rtol, 1e-10, "[1e-14, 1e-2]", |v| (1e-14..=1e-2).contains(&v))?;
-    let atol = c.number("run.atol", raw.atol, 1e-12, "(0, 1e-2]", |v| v > 0.0 && v <= 1e-2)?;
+    let sample_dt = c.number(
+        "run.sample_dt",
+        raw.sample_dt,
+        1e-3,
+        &format!("(0, t_end = {t_end}]"),
+        |v| v > 0.0 && v <= t_end,
+    )?;
+    let rtol = c.number("run.rtol", raw.rtol, 1e-10, "[1e-14, 1e-2]", |v| {
+        (1e-14..=1e-2).contains(&v)
+    })?;
+    let atol = c.number("run.atol", raw.atol, 1e-12, "(0, 1e-2]", |v| {
+        v > 0.0 && v <= 1e-2
+    })?;
     let engine_dt = match c.overrides.get_number("run.engine_dt").or(raw.engine_dt) {
         None => None,
-        Some(v) => Some(c.number("run.engine_dt", Some(v), v, &format!("(0, sample_dt = {sample_dt}]"), |v| v > 0.0 && v <= sample_dt)?),
+        Some(v) => Some(c.number(
+            "run.engine_dt",
+            Some(v),
+            v,
+            &format!("(0, sample_dt = {sample_dt}]"),
+            |v| v > 0.0 && v <= sample_dt,
+        )?),
     };
-    Ok(RunSettings { t_end, sample_dt, rtol, atol, engine_dt })
+    Ok(RunSettings {
+        t_end,
+        sample_dt,
+        rtol,
+        atol,
+        engine_dt,
+    })
 }
 
 /// Load a shake scene (`file` = None: Figure 2's pumping case) and apply `overrides`.
@@ -360,15 +459,27 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
     let strategy = match c.text("shake.strategy", s.strategy, "pump").as_str() {
         "pump" => Strategy::Pump,
         "damp" => Strategy::Damp,
-        other => return Err(c.error("shake.strategy", format!("\"{other}\" is not a strategy; expected \"pump\" or \"damp\""))),
+        other => {
+            return Err(c.error(
+                "shake.strategy",
+                format!("\"{other}\" is not a strategy; expected \"pump\" or \"damp\""),
+            ));
+        }
     };
     let angle = |key: &str, v: Option<f64>, default: f64| {
-        c.number(key, v, default, "[0, 90) degrees", |d| (0.0..90.0).contains(&d)).map(f64::to_radians)
+        c.number(key, v, default, "[0, 90) degrees", |d| {
+            (0.0..90.0).contains(&d)
+        })
+        .map(f64::to_radians)
     };
     let params = ShakeParams {
         mass: c.positive("shake.mass", s.mass, paper.mass)?,
         stiffness: c.positive("shake.stiffness", s.stiffness, paper.stiffness)?,
-        natural_length: c.positive("shake.natural_length", s.natural_length, paper.natural_length)?,
+        natural_length: c.positive(
+            "shake.natural_length",
+            s.natural_length,
+            paper.natural_length,
+        )?,
         anchor_height: c.positive("shake.anchor_height", s.anchor_height, paper.anchor_height)?,
         leg_length: c.positive("shake.leg_length", s.leg_length, paper.leg_length)?,
         phi_plus: angle("shake.phi_plus_deg", s.phi_plus_deg, 30.0)?,
@@ -382,7 +493,10 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
         ));
     }
     // §3.1 assumes both strands taut throughout; the shortest they get is z₀ − h cos φ.
-    for (key, phi) in [("shake.phi_plus_deg", params.phi_plus), ("shake.phi_minus_deg", params.phi_minus)] {
+    for (key, phi) in [
+        ("shake.phi_plus_deg", params.phi_plus),
+        ("shake.phi_minus_deg", params.phi_minus),
+    ] {
         let shortest = params.anchor_height - params.leg_length * phi.cos();
         if shortest <= params.natural_length {
             return Err(c.error(
@@ -396,13 +510,32 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
         }
     }
     let initial = ShakeInitial {
-        x: c.number("shake.x0", s.x0, 0.001, "[-anchor_height, anchor_height]", |v| v.abs() <= params.anchor_height)?,
+        x: c.number(
+            "shake.x0",
+            s.x0,
+            0.001,
+            "[-anchor_height, anchor_height]",
+            |v| v.abs() <= params.anchor_height,
+        )?,
         vx: c.number("shake.v0", s.v0, 0.0, "(-∞, ∞)", |_| true)?,
-        phi: c.number("shake.phi0_deg", s.phi0_deg, params.phi_minus.to_degrees(), "[0, 90) degrees", |d| (0.0..90.0).contains(&d))?.to_radians(),
+        phi: c
+            .number(
+                "shake.phi0_deg",
+                s.phi0_deg,
+                params.phi_minus.to_degrees(),
+                "[0, 90) degrees",
+                |d| (0.0..90.0).contains(&d),
+            )?
+            .to_radians(),
     };
     let default_name = format!("fig2-{}", strategy.name());
     let run = run_settings(&c, raw.run.clone(), 0.5)?;
-    Ok(ShakeScene { name: scene_name(&raw, file, &default_name), run, params, initial })
+    Ok(ShakeScene {
+        name: scene_name(&raw, file, &default_name),
+        run,
+        params,
+        initial,
+    })
 }
 
 /// Load a whirl scene (`file` = None: eq. (34), ω = 9, Figure 4a/4b's initial condition,
@@ -413,59 +546,127 @@ pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlSce
     let w = raw.whirl.clone().unwrap_or_default();
     let paper = WhirlParams::paper(9.0);
     let params = WhirlParams {
-        gravity: c.number("whirl.gravity", w.gravity, paper.gravity, "[0, ∞)", |v| v >= 0.0)?,
+        gravity: c.number("whirl.gravity", w.gravity, paper.gravity, "[0, ∞)", |v| {
+            v >= 0.0
+        })?,
         leg_length: c.positive("whirl.leg_length", w.leg_length, paper.leg_length)?,
-        pivot_radius: c.number("whirl.pivot_radius", w.pivot_radius, paper.pivot_radius, "[0, ∞)", |v| v >= 0.0)?,
-        omega: c.number("whirl.omega", w.omega, paper.omega, "[0, ∞) rad/s", |v| v >= 0.0)?,
+        pivot_radius: c.number(
+            "whirl.pivot_radius",
+            w.pivot_radius,
+            paper.pivot_radius,
+            "[0, ∞)",
+            |v| v >= 0.0,
+        )?,
+        omega: c.number("whirl.omega", w.omega, paper.omega, "[0, ∞) rad/s", |v| {
+            v >= 0.0
+        })?,
     };
     let f = WhirlInitial::figure_4ab();
-    let ic = c.list("whirl.initial", w.initial, &[f.theta, f.theta_dot, f.zeta, f.zeta_dot], "theta, theta_dot, zeta, zeta_dot")?;
+    let ic = c.list(
+        "whirl.initial",
+        w.initial,
+        &[f.theta, f.theta_dot, f.zeta, f.zeta_dot],
+        "theta, theta_dot, zeta, zeta_dot",
+    )?;
     if !(0.0..=PI).contains(&ic[0]) {
-        return Err(c.error("whirl.initial", format!("theta = {} is not allowed; expected theta in [0, π] rad", ic[0])));
+        return Err(c.error(
+            "whirl.initial",
+            format!(
+                "theta = {} is not allowed; expected theta in [0, π] rad",
+                ic[0]
+            ),
+        ));
     }
-    let initial = WhirlInitial { theta: ic[0], theta_dot: ic[1], zeta: ic[2], zeta_dot: ic[3] };
+    let initial = WhirlInitial {
+        theta: ic[0],
+        theta_dot: ic[1],
+        zeta: ic[2],
+        zeta_dot: ic[3],
+    };
     let default_name = format!("omega{}", params.omega);
     let run = run_settings(&c, raw.run.clone(), 20.0)?;
-    Ok(WhirlScene { name: scene_name(&raw, file, &default_name), run, params, initial })
+    Ok(WhirlScene {
+        name: scene_name(&raw, file, &default_name),
+        run,
+        params,
+        initial,
+    })
 }
 
 /// Load a vibrate scene (`file` = None: Figure 5a, three strings, eq. (36), 3 s) and apply
 /// `overrides`.
-pub fn load_vibrate(file: Option<&Path>, overrides: &Overrides) -> Result<VibrateScene, SceneError> {
+pub fn load_vibrate(
+    file: Option<&Path>,
+    overrides: &Overrides,
+) -> Result<VibrateScene, SceneError> {
     let raw = read(file, Motion::Vibrate)?;
     let c = Checker { file, overrides };
     let v = raw.vibrate.clone().unwrap_or_default();
     let paper = StrandWeb::paper();
     let mass = c.positive("vibrate.mass", v.mass, paper.mass)?;
     let stiffness = c.positive("vibrate.stiffness", v.stiffness, paper.stiffness[0])?;
-    let natural_length = c.positive("vibrate.natural_length", v.natural_length, paper.natural_length)?;
+    let natural_length = c.positive(
+        "vibrate.natural_length",
+        v.natural_length,
+        paper.natural_length,
+    )?;
     let kind = c.text("vibrate.web", v.web.clone(), "regular");
     let web = match kind.as_str() {
         "regular" | "continuum" => {
             // a > 0 is the model's assumption that the web is pre-stretched (§2.3).
             let stretch = c.positive("vibrate.stretch", v.stretch, 0.03)?;
             if kind == "continuum" {
-                Web::Continuum(ContinuumWeb { mass, stiffness, natural_length, stretch })
+                Web::Continuum(ContinuumWeb {
+                    mass,
+                    stiffness,
+                    natural_length,
+                    stretch,
+                })
             } else {
-                let strings = match c.overrides.get_number("vibrate.strings").map(|s| s as i64).or(v.strings) {
+                let strings = match c
+                    .overrides
+                    .get_number("vibrate.strings")
+                    .map(|s| s as i64)
+                    .or(v.strings)
+                {
                     None => 3,
                     Some(n) if (1..=100_000).contains(&n) => n as usize,
-                    Some(n) => return Err(c.error("vibrate.strings", format!("{n} is not allowed; expected a whole number of strands in [1, 100000]"))),
+                    Some(n) => return Err(c.error(
+                        "vibrate.strings",
+                        format!(
+                            "{n} is not allowed; expected a whole number of strands in [1, 100000]"
+                        ),
+                    )),
                 };
-                Web::Strands(StrandWeb::regular(strings, mass, stiffness, natural_length, stretch))
+                Web::Strands(StrandWeb::regular(
+                    strings,
+                    mass,
+                    stiffness,
+                    natural_length,
+                    stretch,
+                ))
             }
         }
         "points" => {
             let Some(points) = v.anchors.clone() else {
-                return Err(c.error("vibrate.anchors", "web = \"points\" needs anchors = [[x, y], ...] (at least one strand)".into()));
+                return Err(c.error(
+                    "vibrate.anchors",
+                    "web = \"points\" needs anchors = [[x, y], ...] (at least one strand)".into(),
+                ));
             };
             if points.is_empty() {
-                return Err(c.error("vibrate.anchors", "expected at least one strand, got none".into()));
+                return Err(c.error(
+                    "vibrate.anchors",
+                    "expected at least one strand, got none".into(),
+                ));
             }
             let mut anchors = Vec::with_capacity(points.len());
             for (j, p) in points.iter().enumerate() {
                 if p.len() != 2 || !p.iter().all(|v| v.is_finite()) {
-                    return Err(c.error("vibrate.anchors", format!("anchor {j} = {p:?}: expected two finite numbers [x, y] in m")));
+                    return Err(c.error(
+                        "vibrate.anchors",
+                        format!("anchor {j} = {p:?}: expected two finite numbers [x, y] in m"),
+                    ));
                 }
                 // Every strand must be taut with the spider at the centre of the web (§2.3).
                 let distance = p[0].hypot(p[1]);
@@ -479,7 +680,12 @@ pub fn load_vibrate(file: Option<&Path>, overrides: &Overrides) -> Result<Vibrat
             }
             let strand_stiffness = match v.strand_stiffness.clone() {
                 None => vec![stiffness; anchors.len()],
-                Some(list) if list.len() == anchors.len() && list.iter().all(|k| k.is_finite() && *k > 0.0) => list,
+                Some(list)
+                    if list.len() == anchors.len()
+                        && list.iter().all(|k| k.is_finite() && *k > 0.0) =>
+                {
+                    list
+                }
                 Some(list) => {
                     return Err(c.error(
                         "vibrate.strand_stiffness",
@@ -487,24 +693,57 @@ pub fn load_vibrate(file: Option<&Path>, overrides: &Overrides) -> Result<Vibrat
                     ));
                 }
             };
-            Web::Strands(StrandWeb { mass, natural_length, anchors, stiffness: strand_stiffness })
+            Web::Strands(StrandWeb {
+                mass,
+                natural_length,
+                anchors,
+                stiffness: strand_stiffness,
+            })
         }
-        other => return Err(c.error("vibrate.web", format!("\"{other}\" is not a web; expected \"regular\", \"points\" or \"continuum\""))),
+        other => {
+            return Err(c.error(
+                "vibrate.web",
+                format!(
+                    "\"{other}\" is not a web; expected \"regular\", \"points\" or \"continuum\""
+                ),
+            ));
+        }
     };
     let f = VibrateInitial::figure_5a();
-    let ic = c.list("vibrate.initial", v.initial, &[f.x, f.vx, f.y, f.vy], "x, vx, y, vy")?;
-    let initial = VibrateInitial { x: ic[0], vx: ic[1], y: ic[2], vy: ic[3] };
+    let ic = c.list(
+        "vibrate.initial",
+        v.initial,
+        &[f.x, f.vx, f.y, f.vy],
+        "x, vx, y, vy",
+    )?;
+    let initial = VibrateInitial {
+        x: ic[0],
+        vx: ic[1],
+        y: ic[2],
+        vy: ic[3],
+    };
     if let Web::Continuum(w) = &web
         && initial.x.hypot(initial.y) >= w.hoop_radius()
     {
-        return Err(c.error("vibrate.initial", format!("the body must start inside the hoop: |(x, y)| < natural_length + stretch = {} m", w.hoop_radius())));
+        return Err(c.error(
+            "vibrate.initial",
+            format!(
+                "the body must start inside the hoop: |(x, y)| < natural_length + stretch = {} m",
+                w.hoop_radius()
+            ),
+        ));
     }
     let run = run_settings(&c, raw.run.clone(), 3.0)?;
     let default_name = match &web {
         Web::Continuum(_) => "continuum".to_string(),
         Web::Strands(w) => format!("strings{}", w.strand_count()),
     };
-    Ok(VibrateScene { name: scene_name(&raw, file, &default_name), run, web, initial })
+    Ok(VibrateScene {
+        name: scene_name(&raw, file, &default_name),
+        run,
+        web,
+        initial,
+    })
 }
 
 /// The scene files shipped in `scenes/`, with the motion each is for.

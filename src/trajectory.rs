@@ -141,13 +141,23 @@ pub struct WhirlSample {
 }
 
 impl Sample for WhirlSample {
-    const COLUMNS: &'static [&'static str] = &["t", "x", "y", "z", "theta", "zeta", "pivot_x", "pivot_y"];
+    const COLUMNS: &'static [&'static str] =
+        &["t", "x", "y", "z", "theta", "zeta", "pivot_x", "pivot_y"];
     fn time(&self) -> f64 {
         self.t
     }
     fn row(&self) -> Vec<f64> {
         let [x, y, z] = self.position;
-        vec![self.t, x, y, z, self.theta, self.zeta, self.pivot[0], self.pivot[1]]
+        vec![
+            self.t,
+            x,
+            y,
+            z,
+            self.theta,
+            self.zeta,
+            self.pivot[0],
+            self.pivot[1],
+        ]
     }
     fn position(&self) -> [f64; 3] {
         self.position

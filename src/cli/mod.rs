@@ -87,15 +87,25 @@ pub fn finish(program: &str, result: Result<(), CliError>) -> ExitCode {
 }
 
 fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
-    record::check_writable(path).map_err(|e| CliError::BadInput(format!("{flag} {}: cannot write there: {e}", path.display())))
+    record::check_writable(path).map_err(|e| {
+        CliError::BadInput(format!(
+            "{flag} {}: cannot write there: {e}",
+            path.display()
+        ))
+    })
 }
 
 /// Write the CSV if asked for.
 pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Result<(), CliError> {
     if let Some(path) = &args.csv {
-        record::csv::write(path, trajectory)
-            .map_err(|e| CliError::RunFailed(format!("--csv {}: writing failed: {e}", path.display())))?;
-        println!("wrote {} ({} samples)", path.display(), trajectory.samples.len());
+        record::csv::write(path, trajectory).map_err(|e| {
+            CliError::RunFailed(format!("--csv {}: writing failed: {e}", path.display()))
+        })?;
+        println!(
+            "wrote {} ({} samples)",
+            path.display(),
+            trajectory.samples.len()
+        );
     }
     Ok(())
 }
@@ -103,22 +113,31 @@ pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Re
 /// After the outputs are written: a failed run is exit code 1.
 pub fn failure<S: Sample>(trajectory: &Trajectory<S>) -> Result<(), CliError> {
     match &trajectory.end {
-        crate::trajectory::RunEnd::Failed { t, reason } => {
-            Err(CliError::RunFailed(format!("{} solver stopped at t = {t:.6} s: {reason}; the samples before it were written", trajectory.solver)))
-        }
+        crate::trajectory::RunEnd::Failed { t, reason } => Err(CliError::RunFailed(format!(
+            "{} solver stopped at t = {t:.6} s: {reason}; the samples before it were written",
+            trajectory.solver
+        ))),
         _ => Ok(()),
     }
 }
 
+/// A comma-separated list of numbers given as one flag value (`--ic 0.04,0.01,0.01,0.05`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NumberList(pub Vec<f64>);
+
 /// Parse a comma-separated list of exactly `count` finite numbers (for `--ic`).
-pub fn parse_list(text: &str, count: usize, names: &str) -> Result<Vec<f64>, String> {
+pub fn parse_list(text: &str, count: usize, names: &str) -> Result<NumberList, String> {
     let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
-    let values = values.map_err(|_| format!("expected {count} comma-separated numbers {names}, got \"{text}\""))?;
+    let values = values
+        .map_err(|_| format!("expected {count} comma-separated numbers {names}, got \"{text}\""))?;
     if values.len() != count {
-        return Err(format!("expected {count} comma-separated numbers {names}, got {}", values.len()));
+        return Err(format!(
+            "expected {count} comma-separated numbers {names}, got {}",
+            values.len()
+        ));
     }
     if values.iter().any(|v| !v.is_finite()) {
         return Err(format!("expected finite numbers {names}, got \"{text}\""));
     }
-    Ok(values)
+    Ok(NumberList(values))
 }

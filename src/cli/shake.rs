@@ -42,7 +42,12 @@ pub fn scene(args: &ShakeArgs) -> Result<ShakeScene, CliError> {
 pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
     args.common.check_outputs()?;
-    let run = shake::solve(&scene.params, &scene.initial, scene.run.t_end, &scene.run.ode());
+    let run = shake::solve(
+        &scene.params,
+        &scene.initial,
+        scene.run.t_end,
+        &scene.run.ode(),
+    );
     print_summary(&scene, &run);
     super::write_csv(&args.common, &run.trajectory)?;
     super::failure(&run.trajectory)
@@ -61,7 +66,11 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
         scene.initial.x,
         scene.run.t_end
     );
-    let (t, x, v) = (traj.times(), traj.column("x").unwrap_or_default(), traj.column("vx").unwrap_or_default());
+    let (t, x, v) = (
+        traj.times(),
+        traj.column("x").unwrap_or_default(),
+        traj.column("vx").unwrap_or_default(),
+    );
     let points = analysis::turning_points(&t, &x, &v);
     match analysis::frequency(&points) {
         Some(f) => println!("  frequency (between maxima):    {f:.4} Hz"),
@@ -84,7 +93,10 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
     }
     if let Some(s) = traj.samples.iter().find(|s| s.x.abs() >= 0.1) {
         let cycles = points.iter().filter(|q| q.maximum && q.t <= s.t).count();
-        println!("  reaches |x| = 10 cm at:        t = {:.4} s (after {cycles} maxima)", s.t);
+        println!(
+            "  reaches |x| = 10 cm at:        t = {:.4} s (after {cycles} maxima)",
+            s.t
+        );
     }
     println!("  turning points (switches):     {}", run.switches.len());
     if let crate::trajectory::RunEnd::Halted { t, position } = traj.end {
@@ -94,5 +106,8 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
             p.leg_length * p.phi_plus.sin() * 1e3
         );
     }
-    println!("  energy (10) drift within swings: {:.2e} (relative)", shake::energy_drift_within_swings(p, traj));
+    println!(
+        "  energy (10) drift within swings: {:.2e} (relative)",
+        shake::energy_drift_within_swings(p, traj)
+    );
 }

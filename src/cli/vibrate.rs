@@ -23,7 +23,7 @@ pub struct VibrateArgs {
     /// Initial condition x, ẋ, y, ẏ (m, m/s) [default: 0.02,0,0.05,0].
     #[arg(long, value_name = "X,VX,Y,VY", allow_negative_numbers = true,
           value_parser = |s: &str| super::parse_list(s, 4, "(x,vx,y,vy)"))]
-    pub ic: Option<Vec<f64>>,
+    pub ic: Option<super::NumberList>,
     /// Pre-stretch a of each strand with the body at the centre, m [default: 0.03].
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub stretch: Option<f64>,
@@ -44,7 +44,9 @@ fn parse_strings(text: &str) -> Result<Strings, String> {
     }
     match text.parse::<usize>() {
         Ok(n) if n >= 1 => Ok(Strings::Count(n)),
-        _ => Err(format!("expected a whole number of strands ≥ 1 or `inf`, got \"{text}\"")),
+        _ => Err(format!(
+            "expected a whole number of strands ≥ 1 or `inf`, got \"{text}\""
+        )),
     }
 }
 
@@ -53,23 +55,33 @@ pub fn scene(args: &VibrateArgs) -> Result<VibrateScene, CliError> {
     let mut overrides = Overrides::default();
     args.common.overrides(&mut overrides);
     match args.strings {
-        Some(Strings::Infinite) => overrides.text("vibrate.web", "--strings", Some("continuum".into())),
+        Some(Strings::Infinite) => {
+            overrides.text("vibrate.web", "--strings", Some("continuum".into()))
+        }
         Some(Strings::Count(n)) => {
             overrides.text("vibrate.web", "--strings", Some("regular".into()));
             overrides.number("vibrate.strings", "--strings", Some(n as f64));
         }
         None => {}
     }
-    overrides.list("vibrate.initial", "--ic", args.ic.clone());
+    overrides.list("vibrate.initial", "--ic", args.ic.clone().map(|l| l.0));
     overrides.number("vibrate.stretch", "--stretch", args.stretch);
-    Ok(scene::load_vibrate(args.common.scene.as_deref(), &overrides)?)
+    Ok(scene::load_vibrate(
+        args.common.scene.as_deref(),
+        &overrides,
+    )?)
 }
 
 /// Run the `vibrate` command.
 pub fn run(args: VibrateArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
     args.common.check_outputs()?;
-    let trajectory = vibrate::solve(&scene.web, &scene.initial, scene.run.t_end, &scene.run.ode());
+    let trajectory = vibrate::solve(
+        &scene.web,
+        &scene.initial,
+        scene.run.t_end,
+        &scene.run.ode(),
+    );
     print_summary(&scene, &trajectory);
     super::write_csv(&args.common, &trajectory)?;
     super::failure(&trajectory)
@@ -82,9 +94,24 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
         Web::Strands(w) => format!("{} strands", w.strand_count()),
         Web::Continuum(_) => "continuum web".to_string(),
     };
-    println!("vibrate {} ({description}, initial (x, ẋ, y, ẏ) = ({}, {}, {}, {}), {} s)", scene.name, scene.initial.x, scene.initial.vx, scene.initial.y, scene.initial.vy, scene.run.t_end);
+    println!(
+        "vibrate {} ({description}, initial (x, ẋ, y, ẏ) = ({}, {}, {}, {}), {} s)",
+        scene.name,
+        scene.initial.x,
+        scene.initial.vx,
+        scene.initial.y,
+        scene.initial.vy,
+        scene.run.t_end
+    );
     let col = |name: &str| trajectory.column(name).unwrap_or_default();
-    let (t, x, y, vx, vy, taut) = (trajectory.times(), col("x"), col("y"), col("vx"), col("vy"), col("taut"));
+    let (t, x, y, vx, vy, taut) = (
+        trajectory.times(),
+        col("x"),
+        col("y"),
+        col("vx"),
+        col("vy"),
+        col("taut"),
+    );
     for (name, q, v) in [("x", &x, &vx), ("y", &y, &vy)] {
         if let Some(f) = analysis::frequency(&analysis::turning_points(&t, q, v)) {
             println!("  frequency in {name}:              {f:.4} Hz");
@@ -95,7 +122,13 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
             let a = w.anchors[0][0].hypot(w.anchors[0][1]) - w.natural_length;
             println!(
                 "  small-oscillation frequency (16): {:.4} Hz",
-                StrandWeb::regular_frequency(w.strand_count(), w.mass, w.stiffness[0], w.natural_length, a)
+                StrandWeb::regular_frequency(
+                    w.strand_count(),
+                    w.mass,
+                    w.stiffness[0],
+                    w.natural_length,
+                    a
+                )
             );
         }
         Web::Continuum(c) => println!(
@@ -105,18 +138,47 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
         ),
         _ => {}
     }
-    let (class, turns) = analysis::orbit_class(&x, &y, &vx, &vy);
-    println!("  orbit class:                  {} ({turns:+.2} net turns about the centre)", class.name());
-    let (lo, hi) = taut.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    println!("  taut {}:            between {lo} and {hi}", if matches!(web, Web::Continuum(_)) { "fraction" } else { "strands " });
-    let energy: Vec<f64> = (0..x.len()).map(|i| web.energy(x[i], y[i], vx[i], vy[i])).collect();
+    let (class, reversals) = analysis::orbit_class(&x, &y, &vx, &vy);
+    println!(
+        "  orbit class:                  {} (angular momentum about the centre changes sign {reversals} times)",
+        class.name()
+    );
+    let (lo, hi) = taut
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    println!(
+        "  taut {}:            between {lo} and {hi}",
+        if matches!(web, Web::Continuum(_)) {
+            "fraction"
+        } else {
+            "strands "
+        }
+    );
+    let energy: Vec<f64> = (0..x.len())
+        .map(|i| web.energy(x[i], y[i], vx[i], vy[i]))
+        .collect();
     let e0 = energy.first().copied().unwrap_or(0.0);
-    println!("  energy drift:                 {:.2e} (relative to {e0:.4e} J)", analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE));
+    println!(
+        "  energy drift:                 {:.2e} (relative to {e0:.4e} J)",
+        analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE)
+    );
 }
 
 fn is_regular(web: &StrandWeb) -> bool {
     let n = web.strand_count();
-    let regular = StrandWeb::regular(n, web.mass, web.stiffness[0], web.natural_length, web.anchors[0][0].hypot(web.anchors[0][1]) - web.natural_length);
-    regular.anchors.iter().zip(&web.anchors).all(|(a, b)| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12)
+    let regular = StrandWeb::regular(
+        n,
+        web.mass,
+        web.stiffness[0],
+        web.natural_length,
+        web.anchors[0][0].hypot(web.anchors[0][1]) - web.natural_length,
+    );
+    regular
+        .anchors
+        .iter()
+        .zip(&web.anchors)
+        .all(|(a, b)| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12)
         && web.stiffness.iter().all(|k| *k == web.stiffness[0])
 }

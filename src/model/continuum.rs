@@ -34,7 +34,12 @@ pub enum ForceEvaluation {
 impl ContinuumWeb {
     /// Eq. (36)'s mass, natural length and pre-stretch with k = 18π × 10⁻² N/m per radian.
     pub fn paper() -> Self {
-        Self { mass: 0.2e-3, stiffness: 18.0 * PI * 1e-2, natural_length: 0.17, stretch: 0.03 }
+        Self {
+            mass: 0.2e-3,
+            stiffness: 18.0 * PI * 1e-2,
+            natural_length: 0.17,
+            stretch: 0.03,
+        }
     }
 
     /// Radius p = ℓ₀ + a of the hoop, m.
@@ -49,7 +54,9 @@ impl ContinuumWeb {
         if r <= self.stretch {
             return 0.0;
         }
-        ((p * p + r * r - l0 * l0) / (2.0 * p * r)).clamp(-1.0, 1.0).acos()
+        ((p * p + r * r - l0 * l0) / (2.0 * p * r))
+            .clamp(-1.0, 1.0)
+            .acos()
     }
 
     /// Taut fraction (π − ψ)/π of the hoop at radius r (the `taut` CSV column).
@@ -65,7 +72,9 @@ impl ContinuumWeb {
         match evaluation {
             ForceEvaluation::Quadrature => self.radial_force_quadrature(r),
             // The elliptic modulus reaches 1 at r = p; outside the hoop use quadrature.
-            ForceEvaluation::ClosedForm if r >= self.hoop_radius() * (1.0 - 1e-9) => self.radial_force_quadrature(r),
+            ForceEvaluation::ClosedForm if r >= self.hoop_radius() * (1.0 - 1e-9) => {
+                self.radial_force_quadrature(r)
+            }
             ForceEvaluation::ClosedForm => self.radial_force_closed_form(r),
         }
     }
@@ -83,11 +92,13 @@ impl ContinuumWeb {
         let mut bracket = (p - r) * complete_k - (p + r) * complete_e;
         if psi > 0.0 {
             // Lower limit θ = ψ, where p² + r² − 2pr cos ψ = ℓ₀².
-            let sin_delta_sq = ((p + r) * (p + r) * (1.0 - psi.cos()) / (2.0 * l0 * l0)).clamp(0.0, 1.0);
+            let sin_delta_sq =
+                ((p + r) * (p + r) * (1.0 - psi.cos()) / (2.0 * l0 * l0)).clamp(0.0, 1.0);
             let delta = sin_delta_sq.sqrt().asin();
             let incomplete_f = ellip::ellipf(delta, m).unwrap_or(f64::NAN);
             let incomplete_e = ellip::ellipeinc(delta, m).unwrap_or(f64::NAN);
-            bracket -= (p - r) * incomplete_f - (p + r) * incomplete_e + 2.0 * p * r * psi.sin() / l0;
+            bracket -=
+                (p - r) * incomplete_f - (p + r) * incomplete_e + 2.0 * p * r * psi.sin() / l0;
         }
         let integral = l0 / r * bracket;
         -2.0 * k * ((PI - psi) * r + p * psi.sin() + integral)
@@ -171,7 +182,17 @@ pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64
     if b <= a {
         return 0.0;
     }
-    fn step(f: &dyn Fn(f64) -> f64, a: f64, b: f64, fa: f64, fm: f64, fb: f64, whole: f64, tol: f64, depth: u32) -> f64 {
+    fn step(
+        f: &dyn Fn(f64) -> f64,
+        a: f64,
+        b: f64,
+        fa: f64,
+        fm: f64,
+        fb: f64,
+        whole: f64,
+        tol: f64,
+        depth: u32,
+    ) -> f64 {
         let m = 0.5 * (a + b);
         let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
         let (flm, frm) = (f(lm), f(rm));
@@ -181,7 +202,8 @@ pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64
         if depth == 0 || delta.abs() <= 15.0 * tol {
             return left + right + delta / 15.0;
         }
-        step(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1) + step(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1)
+        step(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1)
+            + step(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1)
     }
     let (fa, fb, fm) = (f(a), f(b), f(0.5 * (a + b)));
     let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);

@@ -75,7 +75,8 @@ impl ShakeParams {
     /// they are always taut (checked by the scene loader: z₀ − h cos φ > ℓ₀).
     pub fn force(&self, x: f64, phi: f64) -> f64 {
         let length = self.strand_length(x, phi);
-        -2.0 * self.stiffness * (x - self.leg_length * phi.sin()) * (length - self.natural_length) / length
+        -2.0 * self.stiffness * (x - self.leg_length * phi.sin()) * (length - self.natural_length)
+            / length
     }
 
     /// Eq. (10): energy ½mẋ² + k(ℓ − ℓ₀)², J, a first integral within each swing.
@@ -101,7 +102,8 @@ impl ShakeParams {
     /// Eq. (24) as printed, Hz: (1/2π) √(2k(z₀ − ℓ₀)/(m z₀)), valid for h ≪ z₀.
     pub fn paper_frequency(&self) -> f64 {
         let z0 = self.anchor_height;
-        (2.0 * self.stiffness * (z0 - self.natural_length) / (self.mass * z0)).sqrt() / std::f64::consts::TAU
+        (2.0 * self.stiffness * (z0 - self.natural_length) / (self.mass * z0)).sqrt()
+            / std::f64::consts::TAU
     }
 
     /// Eq. (29), generalised to φ₋ ≠ 0: the amplitude added (pump) or removed (damp) per
@@ -190,7 +192,12 @@ impl Events<3> for TurningPoints<'_> {
             Some(direction) => {
                 self.direction = direction;
                 let phi_after = self.params.posture(direction);
-                self.switches.push(Switch { t, x: y[0], phi_before: y[2], phi_after });
+                self.switches.push(Switch {
+                    t,
+                    x: y[0],
+                    phi_before: y[2],
+                    phi_after,
+                });
                 // At the turning point ẋ = 0 exactly; the dense output gives ~1e-16.
                 EventAction::Restart(State::<3>::new(y[0], 0.0, phi_after))
             }
@@ -203,13 +210,23 @@ impl Events<3> for TurningPoints<'_> {
 /// The state is (x, ẋ, φ) with φ̇ = 0 between events; at each root of ẋ the strategy picks
 /// the new φ. When the damping strategy reaches its pseudo-equilibrium the run records the
 /// halt and the body stays at rest there (the Filippov solution) until `t_end`.
-pub fn solve(params: &ShakeParams, initial: &ShakeInitial, t_end: f64, settings: &OdeSettings) -> ShakeRun {
+pub fn solve(
+    params: &ShakeParams,
+    initial: &ShakeInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+) -> ShakeRun {
     let mut direction = initial.vx.signum();
     let mut halted_at_start = false;
     if initial.vx == 0.0 {
         // At rest: the strategy decides; the initial posture breaks a tie (the paper starts
         // Figure 2 at φ = 0, i.e. swinging towards −x).
-        let preferred = if initial.phi == params.posture(1.0) && initial.phi != params.posture(-1.0) { -1.0 } else { 1.0 };
+        let preferred = if initial.phi == params.posture(1.0) && initial.phi != params.posture(-1.0)
+        {
+            -1.0
+        } else {
+            1.0
+        };
         match params.departure(initial.x, preferred) {
             Some(d) => direction = d,
             None => halted_at_start = true,
@@ -217,9 +234,19 @@ pub fn solve(params: &ShakeParams, initial: &ShakeInitial, t_end: f64, settings:
     }
     let phi0 = params.posture(direction);
     let y0 = State::<3>::new(initial.x, initial.vx, phi0);
-    let mut events = TurningPoints { params, direction, switches: Vec::new() };
+    let mut events = TurningPoints {
+        params,
+        direction,
+        switches: Vec::new(),
+    };
     let run = if halted_at_start {
-        ode::OdeRun { t: vec![0.0], y: vec![y0], events: Vec::new(), end: OdeEnd::Stopped { t: 0.0, y: y0 }, steps: 0 }
+        ode::OdeRun {
+            t: vec![0.0],
+            y: vec![y0],
+            events: Vec::new(),
+            end: OdeEnd::Stopped { t: 0.0, y: y0 },
+            steps: 0,
+        }
     } else {
         let p = *params;
         ode::integrate(
@@ -231,8 +258,17 @@ pub fn solve(params: &ShakeParams, initial: &ShakeInitial, t_end: f64, settings:
             &mut events,
         )
     };
-    let mut samples: Vec<ShakeSample> =
-        run.t.iter().zip(&run.y).map(|(&t, y)| ShakeSample { t, x: y[0], vx: y[1], phi: y[2] }).collect();
+    let mut samples: Vec<ShakeSample> = run
+        .t
+        .iter()
+        .zip(&run.y)
+        .map(|(&t, y)| ShakeSample {
+            t,
+            x: y[0],
+            vx: y[1],
+            phi: y[2],
+        })
+        .collect();
     let end = match run.end {
         OdeEnd::Completed => RunEnd::Completed,
         OdeEnd::Stopped { t, y } => {
@@ -246,7 +282,12 @@ pub fn solve(params: &ShakeParams, initial: &ShakeInitial, t_end: f64, settings:
                     break;
                 }
                 if ts >= t {
-                    samples.push(ShakeSample { t: ts, x, vx: 0.0, phi });
+                    samples.push(ShakeSample {
+                        t: ts,
+                        x,
+                        vx: 0.0,
+                        phi,
+                    });
                 }
                 k += 1;
             }
@@ -255,20 +296,31 @@ pub fn solve(params: &ShakeParams, initial: &ShakeInitial, t_end: f64, settings:
         other => other.run_end(),
     };
     ShakeRun {
-        trajectory: Trajectory { solver: Solver::Ode, sample_dt: settings.sample_dt, samples, end },
+        trajectory: Trajectory {
+            solver: Solver::Ode,
+            sample_dt: settings.sample_dt,
+            samples,
+            end,
+        },
         switches: events.switches,
     }
 }
 
 /// Largest relative change of the energy (10) within any one swing (a stretch of samples
 /// with the same leg angle): zero for the exact solution, so a measure of solver error.
-pub fn energy_drift_within_swings(params: &ShakeParams, trajectory: &Trajectory<ShakeSample>) -> f64 {
+pub fn energy_drift_within_swings(
+    params: &ShakeParams,
+    trajectory: &Trajectory<ShakeSample>,
+) -> f64 {
     let samples = &trajectory.samples;
     let mut worst: f64 = 0.0;
     let mut start = 0;
     for i in 1..=samples.len() {
         if i == samples.len() || samples[i].phi != samples[start].phi {
-            let energies: Vec<f64> = samples[start..i].iter().map(|s| params.energy(s.x, s.vx, s.phi)).collect();
+            let energies: Vec<f64> = samples[start..i]
+                .iter()
+                .map(|s| params.energy(s.x, s.vx, s.phi))
+                .collect();
             let scale = energies[0].abs().max(f64::MIN_POSITIVE);
             worst = worst.max(crate::analysis::drift(&energies) / scale);
             start = i;

@@ -36,7 +36,12 @@ impl StrandWeb {
                 [p * angle.cos(), p * angle.sin()]
             })
             .collect();
-        Self { mass, natural_length, anchors, stiffness: vec![stiffness; n] }
+        Self {
+            mass,
+            natural_length,
+            anchors,
+            stiffness: vec![stiffness; n],
+        }
     }
 
     /// Number of strands.
@@ -71,7 +76,9 @@ impl StrandWeb {
 
     /// Strands under tension with the body at (x, y).
     pub fn taut_count(&self, x: f64, y: f64) -> usize {
-        (0..self.strand_count()).filter(|&j| self.strand_length(j, x, y) > self.natural_length).count()
+        (0..self.strand_count())
+            .filter(|&j| self.strand_length(j, x, y) > self.natural_length)
+            .count()
     }
 
     /// Elastic energy Σ ½k_j{ℓ_j − ℓ₀}₊², J.
@@ -91,8 +98,15 @@ impl StrandWeb {
 
     /// Eq. (16): small-oscillation frequency about the centre of a regular N-gon (N ≥ 3,
     /// equal stiffness k, pre-stretch a), Hz: (1/2π) √((Nk/2m)(1 + a/(ℓ₀ + a))).
-    pub fn regular_frequency(n: usize, mass: f64, stiffness: f64, natural_length: f64, stretch: f64) -> f64 {
-        let omega_sq = n as f64 * stiffness / (2.0 * mass) * (1.0 + stretch / (natural_length + stretch));
+    pub fn regular_frequency(
+        n: usize,
+        mass: f64,
+        stiffness: f64,
+        natural_length: f64,
+        stretch: f64,
+    ) -> f64 {
+        let omega_sq =
+            n as f64 * stiffness / (2.0 * mass) * (1.0 + stretch / (natural_length + stretch));
         omega_sq.sqrt() / TAU
     }
 }
@@ -156,11 +170,21 @@ pub struct VibrateInitial {
 impl VibrateInitial {
     /// Figure 5a: (0.02, 0, 0.05, 0), a box orbit.
     pub fn figure_5a() -> Self {
-        Self { x: 0.02, vx: 0.0, y: 0.05, vy: 0.0 }
+        Self {
+            x: 0.02,
+            vx: 0.0,
+            y: 0.05,
+            vy: 0.0,
+        }
     }
     /// Figure 5b: (0, 0.03, −0.02, 0), a loop orbit.
     pub fn figure_5b() -> Self {
-        Self { x: 0.0, vx: 0.03, y: -0.02, vy: 0.0 }
+        Self {
+            x: 0.0,
+            vx: 0.03,
+            y: -0.02,
+            vy: 0.0,
+        }
     }
 }
 
@@ -187,7 +211,12 @@ impl Events<4> for SlackEvents<'_> {
 }
 
 /// Integrate the body's motion in `web` from `initial` to `t_end`. State (x, y, ẋ, ẏ).
-pub fn solve(web: &Web, initial: &VibrateInitial, t_end: f64, settings: &OdeSettings) -> Trajectory<VibrateSample> {
+pub fn solve(
+    web: &Web,
+    initial: &VibrateInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+) -> Trajectory<VibrateSample> {
     let mass = web.mass();
     let y0 = State::<4>::new(initial.x, initial.y, initial.vx, initial.vy);
     let run = ode::integrate(
@@ -205,8 +234,20 @@ pub fn solve(web: &Web, initial: &VibrateInitial, t_end: f64, settings: &OdeSett
         .t
         .iter()
         .zip(&run.y)
-        .map(|(&t, s)| VibrateSample { t, x: s[0], y: s[1], vx: s[2], vy: s[3], taut: web.taut(s[0], s[1]) })
+        .map(|(&t, s)| VibrateSample {
+            t,
+            x: s[0],
+            y: s[1],
+            vx: s[2],
+            vy: s[3],
+            taut: web.taut(s[0], s[1]),
+        })
         .collect();
     let end = run.end.run_end();
-    Trajectory { solver: Solver::Ode, sample_dt: settings.sample_dt, samples, end }
+    Trajectory {
+        solver: Solver::Ode,
+        sample_dt: settings.sample_dt,
+        samples,
+        end,
+    }
 }

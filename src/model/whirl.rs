@@ -27,7 +27,12 @@ pub struct WhirlParams {
 impl WhirlParams {
     /// Eq. (34) with the given ω.
     pub fn paper(omega: f64) -> Self {
-        Self { gravity: 9.8, leg_length: 0.05, pivot_radius: 0.025, omega }
+        Self {
+            gravity: 9.8,
+            leg_length: 0.05,
+            pivot_radius: 0.025,
+            omega,
+        }
     }
 
     /// Pivot position P = (b cos ωt, b sin ωt, 0), m.
@@ -41,16 +46,29 @@ impl WhirlParams {
         let [px, py] = self.pivot(t);
         let azimuth = self.omega * t + zeta;
         let l = self.leg_length;
-        [px + l * theta.sin() * azimuth.cos(), py + l * theta.sin() * azimuth.sin(), -l * theta.cos()]
+        [
+            px + l * theta.sin() * azimuth.cos(),
+            py + l * theta.sin() * azimuth.sin(),
+            -l * theta.cos(),
+        ]
     }
 
     /// Eqs. (31)–(32) solved for (θ̈, ζ̈), rad/s², at state (θ, θ̇, ζ, ζ̇).
     /// Eq. (32) divides by sin θ: singular when the body is straight below the pivot.
-    pub fn angular_acceleration(&self, theta: f64, theta_dot: f64, zeta: f64, zeta_dot: f64) -> (f64, f64) {
+    pub fn angular_acceleration(
+        &self,
+        theta: f64,
+        theta_dot: f64,
+        zeta: f64,
+        zeta_dot: f64,
+    ) -> (f64, f64) {
         let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
         let spin = w + zeta_dot;
-        let theta_dd = spin * spin * theta.cos() * theta.sin() + b * w * w * theta.cos() * zeta.cos() / l - g * theta.sin() / l;
-        let zeta_dd = -(2.0 * l * spin * theta_dot * theta.cos() + b * w * w * zeta.sin()) / (l * theta.sin());
+        let theta_dd = spin * spin * theta.cos() * theta.sin()
+            + b * w * w * theta.cos() * zeta.cos() / l
+            - g * theta.sin() / l;
+        let zeta_dd = -(2.0 * l * spin * theta_dot * theta.cos() + b * w * w * zeta.sin())
+            / (l * theta.sin());
         (theta_dd, zeta_dd)
     }
 
@@ -85,23 +103,37 @@ impl WhirlParams {
     /// −ℓω² cos θ sin θ − bω² cos θ cos ζ + g sin θ.
     pub fn equilibrium_residual(&self, theta: f64, zeta: f64) -> f64 {
         let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
-        -l * w * w * theta.cos() * theta.sin() - b * w * w * theta.cos() * zeta.cos() + g * theta.sin()
+        -l * w * w * theta.cos() * theta.sin() - b * w * w * theta.cos() * zeta.cos()
+            + g * theta.sin()
     }
 
     /// θ₊ ∈ (0, π/2): the co-rotating relative equilibrium with ζ = 0 (§3.2), rad.
     pub fn theta_plus(&self) -> f64 {
-        bisect(|th| self.equilibrium_residual(th, 0.0), 1e-12, PI / 2.0 - 1e-12)
+        bisect(
+            |th| self.equilibrium_residual(th, 0.0),
+            1e-12,
+            PI / 2.0 - 1e-12,
+        )
     }
 
     /// θ₋ ∈ (π/2, π): the relative equilibrium with ζ = π above the pivot plane, rad.
     pub fn theta_minus(&self) -> f64 {
-        bisect(|th| self.equilibrium_residual(th, PI), PI / 2.0 + 1e-12, PI - 1e-12)
+        bisect(
+            |th| self.equilibrium_residual(th, PI),
+            PI / 2.0 + 1e-12,
+            PI - 1e-12,
+        )
     }
 
     /// Relative equilibria with ζ = π and θ ∈ (0, π/2), rad: the pair born in the
     /// saddle-node of eq. (33); empty below the fold.
     pub fn fold_pair(&self) -> Vec<f64> {
-        roots(|th| self.equilibrium_residual(th, PI), 1e-9, PI / 2.0 - 1e-9, 20_000)
+        roots(
+            |th| self.equilibrium_residual(th, PI),
+            1e-9,
+            PI / 2.0 - 1e-9,
+            20_000,
+        )
     }
 
     /// Eq. (33): ω above which the pair exists (b < ℓ), rad/s:
@@ -115,7 +147,10 @@ impl WhirlParams {
     /// non-empty, found by bisection on ω to `tolerance` rad/s.
     pub fn fold_omega_numerical(&self, tolerance: f64) -> f64 {
         let has_pair = |w: f64| !WhirlParams { omega: w, ..*self }.fold_pair().is_empty();
-        let (mut lo, mut hi) = ((self.gravity / self.leg_length).sqrt(), 2.0 * self.fold_omega_formula());
+        let (mut lo, mut hi) = (
+            (self.gravity / self.leg_length).sqrt(),
+            2.0 * self.fold_omega_formula(),
+        );
         while hi - lo > tolerance {
             let mid = 0.5 * (lo + hi);
             if has_pair(mid) { hi = mid } else { lo = mid }
@@ -148,7 +183,11 @@ impl WhirlParams {
     /// Largest real part of the linearisation's eigenvalues at a relative equilibrium,
     /// 1/s: ≈ 0 (a centre, linearly stable: the system is Hamiltonian) or > 0 (unstable).
     pub fn growth_rate(&self, theta: f64, zeta: f64) -> f64 {
-        self.linearisation(theta, zeta).complex_eigenvalues().iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max)
+        self.linearisation(theta, zeta)
+            .complex_eigenvalues()
+            .iter()
+            .map(|e| e.re)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
@@ -168,11 +207,21 @@ pub struct WhirlInitial {
 impl WhirlInitial {
     /// Figure 4a/4b: (0.04, 0.01, 0.01, 0.05).
     pub fn figure_4ab() -> Self {
-        Self { theta: 0.04, theta_dot: 0.01, zeta: 0.01, zeta_dot: 0.05 }
+        Self {
+            theta: 0.04,
+            theta_dot: 0.01,
+            zeta: 0.01,
+            zeta_dot: 0.05,
+        }
     }
     /// Figure 4c: (0.02, 0.07, −0.05, 0.01).
     pub fn figure_4c() -> Self {
-        Self { theta: 0.02, theta_dot: 0.07, zeta: -0.05, zeta_dot: 0.01 }
+        Self {
+            theta: 0.02,
+            theta_dot: 0.07,
+            zeta: -0.05,
+            zeta_dot: 0.01,
+        }
     }
 }
 
@@ -186,7 +235,12 @@ pub enum Formulation {
 }
 
 /// Angles and their rates from the relative position r = C − P and velocity ṙ at time t.
-pub fn angles_from_relative(params: &WhirlParams, t: f64, r: Vector3<f64>, v: Vector3<f64>) -> (f64, f64, f64, f64) {
+pub fn angles_from_relative(
+    params: &WhirlParams,
+    t: f64,
+    r: Vector3<f64>,
+    v: Vector3<f64>,
+) -> (f64, f64, f64, f64) {
     let horizontal = r.x.hypot(r.y);
     let theta = horizontal.atan2(-r.z);
     let azimuth = r.y.atan2(r.x);
@@ -196,14 +250,22 @@ pub fn angles_from_relative(params: &WhirlParams, t: f64, r: Vector3<f64>, v: Ve
     let e_theta = Vector3::new(theta.cos() * c, theta.cos() * s, theta.sin());
     let length = r.norm();
     let theta_dot = v.dot(&e_theta) / length;
-    let azimuth_dot = if horizontal > 0.0 { (r.x * v.y - r.y * v.x) / (horizontal * horizontal) } else { 0.0 };
+    let azimuth_dot = if horizontal > 0.0 {
+        (r.x * v.y - r.y * v.x) / (horizontal * horizontal)
+    } else {
+        0.0
+    };
     (theta, theta_dot, zeta, azimuth_dot - params.omega)
 }
 
 /// Wrap an angle to (−π, π], rad.
 pub fn wrap_angle(angle: f64) -> f64 {
     let wrapped = (angle + PI).rem_euclid(2.0 * PI) - PI;
-    if wrapped <= -PI { wrapped + 2.0 * PI } else { wrapped }
+    if wrapped <= -PI {
+        wrapped + 2.0 * PI
+    } else {
+        wrapped
+    }
 }
 
 /// Integrate the whirl from `initial` to `t_end` in the chosen formulation.
@@ -217,7 +279,12 @@ pub fn solve(
     let p = *params;
     let (samples, end) = match formulation {
         Formulation::Angles => {
-            let y0 = State::<4>::new(initial.theta, initial.theta_dot, initial.zeta, initial.zeta_dot);
+            let y0 = State::<4>::new(
+                initial.theta,
+                initial.theta_dot,
+                initial.zeta,
+                initial.zeta_dot,
+            );
             let run = ode::integrate(
                 move |_, y: &State<4>| {
                     let (a, b) = p.angular_acceleration(y[0], y[1], y[2], y[3]);
@@ -251,7 +318,14 @@ pub fn solve(
             let r = Vector3::new(x - px, y - py, z);
             let v = relative_velocity(params, initial);
             let y0 = State::<6>::new(r.x, r.y, r.z, v.x, v.y, v.z);
-            let run = ode::integrate(move |t, y: &State<6>| p.cartesian_rhs(t, y), 0.0, y0, t_end, settings, &mut NoEvents);
+            let run = ode::integrate(
+                move |t, y: &State<6>| p.cartesian_rhs(t, y),
+                0.0,
+                y0,
+                t_end,
+                settings,
+                &mut NoEvents,
+            );
             let samples = run
                 .t
                 .iter()
@@ -261,13 +335,26 @@ pub fn solve(
                     let v = Vector3::new(y[3], y[4], y[5]);
                     let (theta, theta_dot, zeta, zeta_dot) = angles_from_relative(&p, t, r, v);
                     let pivot = p.pivot(t);
-                    WhirlSample { t, position: [pivot[0] + r.x, pivot[1] + r.y, r.z], theta, theta_dot, zeta, zeta_dot, pivot }
+                    WhirlSample {
+                        t,
+                        position: [pivot[0] + r.x, pivot[1] + r.y, r.z],
+                        theta,
+                        theta_dot,
+                        zeta,
+                        zeta_dot,
+                        pivot,
+                    }
                 })
                 .collect();
             (samples, run.end.run_end())
         }
     };
-    Trajectory { solver: Solver::Ode, sample_dt: settings.sample_dt, samples, end }
+    Trajectory {
+        solver: Solver::Ode,
+        sample_dt: settings.sample_dt,
+        samples,
+        end,
+    }
 }
 
 /// Velocity of the body relative to the pivot, m/s, from the initial angles and rates:
@@ -290,7 +377,11 @@ fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     let f_lo = f(lo);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if (f(mid) > 0.0) == (f_lo > 0.0) { lo = mid } else { hi = mid }
+        if (f(mid) > 0.0) == (f_lo > 0.0) {
+            lo = mid
+        } else {
+            hi = mid
+        }
         if hi - lo < 1e-15 {
             break;
         }

@@ -21,15 +21,24 @@ impl AtomicFile {
         if let Some(parent) = target.parent().filter(|p| !p.as_os_str().is_empty()) {
             fs::create_dir_all(parent)?;
         }
-        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let temporary = target.with_file_name(format!(".{name}.partial-{}", std::process::id()));
         let file = File::create(&temporary)?;
-        Ok(Self { target: target.to_path_buf(), temporary, writer: Some(BufWriter::new(file)) })
+        Ok(Self {
+            target: target.to_path_buf(),
+            temporary,
+            writer: Some(BufWriter::new(file)),
+        })
     }
 
     /// The writer for the content.
     pub fn writer(&mut self) -> &mut BufWriter<File> {
-        self.writer.as_mut().expect("writer is present until commit")
+        self.writer
+            .as_mut()
+            .expect("writer is present until commit")
     }
 
     /// Flush, sync and rename into place.
