@@ -92,10 +92,21 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
         );
     }
     if let Some(s) = traj.samples.iter().find(|s| s.x.abs() >= 0.1) {
-        let cycles = points.iter().filter(|q| q.maximum && q.t <= s.t).count();
+        println!("  reaches |x| = 10 cm at:        t = {:.4} s", s.t);
+    }
+    // The paper's measure (§3.1): complete oscillations since t = 0 over their duration.
+    let maxima: Vec<_> = run
+        .switches
+        .iter()
+        .filter(|s| s.phi_after == p.posture(-1.0))
+        .collect();
+    if let Some(last) = maxima.last() {
         println!(
-            "  reaches |x| = 10 cm at:        t = {:.4} s (after {cycles} maxima)",
-            s.t
+            "  {} oscillations from t = 0:     {:.4} s, {:.4} Hz (maximum {:.2} mm)",
+            maxima.len(),
+            last.t,
+            maxima.len() as f64 / last.t,
+            last.x * 1e3
         );
     }
     println!("  turning points (switches):     {}", run.switches.len());

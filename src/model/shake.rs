@@ -328,3 +328,49 @@ pub fn energy_drift_within_swings(
     }
     worst
 }
+
+impl ShakeParams {
+    /// Duration of one swing, s, with posture φ from rest at `from` to rest at the mirror
+    /// point 2h sin φ − `from`: the quadrature T = ∫ dx / ẋ of the energy integral (10).
+    /// With x = c + A sin u the integrand is smooth; composite 8-point Gauss–Legendre.
+    pub fn swing_duration(&self, phi: f64, from: f64) -> f64 {
+        let centre = self.swing_centre(phi);
+        let amplitude = (from - centre).abs();
+        let energy = self.energy(from, 0.0, phi);
+        let integrand = |u: f64| {
+            let x = centre + amplitude * u.sin();
+            let kinetic = (energy - self.energy(x, 0.0, phi)).max(0.0);
+            let speed = (2.0 * kinetic / self.mass).sqrt();
+            amplitude * u.cos() / speed
+        };
+        gauss_legendre(
+            &integrand,
+            -std::f64::consts::FRAC_PI_2,
+            std::f64::consts::FRAC_PI_2,
+            256,
+        )
+    }
+}
+
+/// Composite 8-point Gauss–Legendre quadrature of `f` over [a, b] with `panels` panels.
+/// The nodes avoid the interval's ends, where a swing's integrand is 0/0.
+pub fn gauss_legendre(f: &dyn Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
+    const NODES: [(f64, f64); 4] = [
+        (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+        (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+        (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+        (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+    ];
+    let width = (b - a) / panels as f64;
+    (0..panels)
+        .map(|i| {
+            let mid = a + (i as f64 + 0.5) * width;
+            let half = 0.5 * width;
+            NODES
+                .iter()
+                .map(|(x, w)| w * (f(mid - half * x) + f(mid + half * x)))
+                .sum::<f64>()
+                * half
+        })
+        .sum()
+}
