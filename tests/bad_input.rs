@@ -1,0 +1,248 @@
+//! Bad input: each invalid value is refused with a message naming the file (or flag), the
+//! key and the allowed range; exit code 2; no panic; nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use webdyn::scene::{self, Overrides};
+
+fn run(command: &str, args: &[&str]) -> Output {
+    let exe = match command {
+        "shake" => env!("CARGO_BIN_EXE_shake"),
+        "whirl" => env!("CARGO_BIN_EXE_whirl"),
+        _ => env!("CARGO_BIN_EXE_vibrate"),
+    };
+    Command::new(exe)
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn scene_file(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Run with a CSV target and check: exit 2, no panic, every `needle` in stderr, no CSV.
+fn refused(command: &str, args: &[&str], needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("out.csv");
+    let mut all: Vec<&str> = args.to_vec();
+    let csv_arg = csv.to_str().unwrap().to_string();
+    all.extend(["--csv", &csv_arg]);
+    let out = run(command, &all);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{command} {args:?}: exit {:?}, stderr: {stderr}",
+        out.status.code()
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "{command} {args:?}: stderr lacks {needle:?}: {stderr}"
+        );
+    }
+    assert!(!csv.exists(), "a refused run wrote its CSV");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "a refused run left files"
+    );
+}
+
+#[test]
+fn unknown_scene_key_is_refused_naming_file_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = scene_file(
+        dir.path(),
+        "typo.toml",
+        "motion = \"whirl\"\n[whirl]\nomgea = 9.0\n",
+    );
+    refused(
+        "whirl",
+        &["--scene", f.to_str().unwrap()],
+        &["typo.toml", "omgea"],
+    );
+}
+
+#[test]
+fn negative_mass_is_refused_with_the_allowed_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = scene_file(
+        dir.path(),
+        "neg.toml",
+        "motion = \"shake\"\n[shake]\nmass = -1e-3\n",
+    );
+    refused(
+        "shake",
+        &["--scene", f.to_str().unwrap()],
+        &["neg.toml", "shake.mass", "(0, ∞)"],
+    );
+}
+
+#[test]
+fn non_finite_values_are_refused_from_file_and_flag() {
+    refused(
+        "whirl",
+        &["--omega", "NaN"],
+        &["--omega", "whirl.omega", "finite"],
+    );
+    refused("shake", &["--x0", "inf"], &["--x0", "shake.x0"]);
+    let dir = tempfile::tempdir().unwrap();
+    let f = scene_file(
+        dir.path(),
+        "nan.toml",
+        "motion = \"vibrate\"\n[vibrate]\nstiffness = nan\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", f.to_str().unwrap()],
+        &["nan.toml", "vibrate.stiffness"],
+    );
+}
+
+#[test]
+fn non_positive_end_time_and_oversized_sample_step_are_refused() {
+    refused(
+        "whirl",
+        &["--t-end", "0"],
+        &["--t-end", "run.t_end", "(0, ∞)"],
+    );
+    refused("whirl", &["--t-end", "-3"], &["--t-end", "run.t_end"]);
+    refused(
+        "vibrate",
+        &["--t-end", "1", "--sample-dt", "2"],
+        &["--sample-dt", "run.sample_dt", "t_end = 1"],
+    );
+}
+
+#[test]
+fn fewer_than_one_strand_is_refused() {
+    refused("vibrate", &["--strings", "0"], &["--strings"]);
+    let dir = tempfile::tempdir().unwrap();
+    let f = scene_file(
+        dir.path(),
+        "empty.toml",
+        "motion = \"vibrate\"\n[vibrate]\nweb = \"points\"\nanchors = []\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", f.to_str().unwrap()],
+        &["empty.toml", "vibrate.anchors", "at least one strand"],
+    );
+}
+
+#[test]
+fn geometry_where_strands_go_slack_is_refused() {
+    // Shake: z0 − h cos φ must exceed ℓ₀ (the model assumes taut strands).
+    let dir = tempfile::tempdir().unwrap();
+    let f = scene_file(
+        dir.path(),
+        "slack.toml",
+        "motion = \"shake\"\n[shake]\nnatural_length = 0.19\n",
+    );
+    refused(
+        "shake",
+        &["--scene", f.to_str().unwrap()],
+        &["slack.toml", "taut", "natural_length"],
+    );
+    // Vibrate: the web must be pre-stretched (a > 0) and anchors farther than ℓ₀.
+    refused(
+        "vibrate",
+        &["--stretch", "-0.01"],
+        &["--stretch", "vibrate.stretch"],
+    );
+    let g = scene_file(
+        dir.path(),
+        "near.toml",
+        "motion = \"vibrate\"\n[vibrate]\nweb = \"points\"\nanchors = [[0.1, 0.0], [-0.3, 0.0]]\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", g.to_str().unwrap()],
+        &["near.toml", "vibrate.anchors", "anchor 0"],
+    );
+    // Whirl: a leg of non-positive length.
+    refused("whirl", &["--leg", "0"], &["--leg", "whirl.leg_length"]);
+}
+
+#[test]
+fn malformed_initial_conditions_are_refused_naming_the_flag() {
+    refused("whirl", &["--ic", "0.04,0.01,0.01"], &["--ic", "4"]);
+    refused("whirl", &["--ic", "a,b,c,d"], &["--ic"]);
+    refused("vibrate", &["--ic", "0.02,0,0.05,nan"], &["--ic"]);
+    refused("whirl", &["--ic", "4,0,0,0"], &["--ic", "theta", "[0, π]"]);
+}
+
+#[test]
+fn a_scene_for_another_command_is_refused() {
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fig4b.toml");
+    refused(
+        "shake",
+        &["--scene", f.to_str().unwrap()],
+        &["fig4b.toml", "motion", "shake"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let g = scene_file(dir.path(), "mixed.toml", "[whirl]\nomega = 9.0\n");
+    refused(
+        "vibrate",
+        &["--scene", g.to_str().unwrap()],
+        &["mixed.toml", "[whirl]"],
+    );
+}
+
+#[test]
+fn malformed_toml_and_missing_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = scene_file(
+        dir.path(),
+        "broken.toml",
+        "motion = \"whirl\"\n[whirl\nomega = 9\n",
+    );
+    refused("whirl", &["--scene", f.to_str().unwrap()], &["broken.toml"]);
+    let g = scene_file(
+        dir.path(),
+        "wrongtype.toml",
+        "motion = \"whirl\"\n[whirl]\nomega = \"fast\"\n",
+    );
+    refused(
+        "whirl",
+        &["--scene", g.to_str().unwrap()],
+        &["wrongtype.toml", "omega"],
+    );
+    refused(
+        "whirl",
+        &["--scene", "/nonexistent/scene.toml"],
+        &["/nonexistent/scene.toml", "cannot read"],
+    );
+}
+
+#[test]
+fn unknown_flags_and_strategies_are_usage_errors() {
+    refused("shake", &["--strategy", "wiggle"], &["--strategy"]);
+    refused("whirl", &["--omegaa", "9"], &["--omegaa"]);
+}
+
+#[test]
+fn unwritable_output_is_refused_before_the_run() {
+    let out = run("whirl", &["--csv", "/proc/version/out.csv"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--csv"));
+    assert!(
+        out.stdout.is_empty(),
+        "the run started before the output was checked"
+    );
+}
+
+#[test]
+fn loader_reports_origin_key_and_range() {
+    let mut overrides = Overrides::default();
+    overrides.number("whirl.omega", "--omega", Some(-1.0));
+    let error = scene::load_whirl(None, &overrides).unwrap_err();
+    assert_eq!(error.origin, "--omega");
+    assert_eq!(error.key, "whirl.omega");
+    assert!(error.message.contains("[0, ∞)"), "{error}");
+}
