@@ -8,7 +8,9 @@ use webdyn::model::{shake, vibrate, whirl};
 use webdyn::scene::{self, Overrides};
 
 fn scene_path(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
 }
 
 fn figures(c: &mut Criterion) {
@@ -23,7 +25,15 @@ fn figures(c: &mut Criterion) {
     for name in ["fig4a.toml", "fig4b.toml", "fig4c.toml"] {
         let s = scene::load_whirl(Some(&scene_path(name)), &Overrides::default()).unwrap();
         group.bench_function(name.trim_end_matches(".toml"), |b| {
-            b.iter(|| whirl::solve(black_box(&s.params), &s.initial, s.run.t_end, &s.run.ode(), whirl::Formulation::Cartesian))
+            b.iter(|| {
+                whirl::solve(
+                    black_box(&s.params),
+                    &s.initial,
+                    s.run.t_end,
+                    &s.run.ode(),
+                    whirl::Formulation::Cartesian,
+                )
+            })
         });
     }
     for name in ["fig5a.toml", "fig5b.toml", "continuum.toml"] {

@@ -106,7 +106,7 @@ fn figure_5a_starts_beyond_a_so_strands_go_slack() {
         &tight(),
     );
     let taut = run.column("taut").unwrap();
-    assert!(taut.iter().any(|t| *t < 3.0) && taut.iter().any(|t| *t == 3.0));
+    assert!(taut.iter().any(|t| *t < 3.0) && taut.contains(&3.0));
 }
 
 #[test]

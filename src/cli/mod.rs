@@ -95,6 +95,12 @@ fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
     })
 }
 
+/// Print to stdout, ignoring a closed pipe (`whirl | head` must not panic or lose files).
+pub fn say(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().write_all(text.as_bytes());
+}
+
 /// Write the CSV if asked for.
 pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Result<(), CliError> {
     if let Some(path) = &args.csv {

@@ -5,6 +5,7 @@ use crate::analysis;
 use crate::model::shake::{self, ShakeRun};
 use crate::scene::{self, Overrides, ShakeScene};
 use clap::Parser;
+use std::fmt::Write;
 
 /// Shake the web out of its plane like a child pumping a swing (§2.2, §3.1). Without
 /// --scene, runs Figure 2: pumping from x0 = 1 mm with φ₊ = 30°, φ₋ = 0 (eqs. 25–27).
@@ -48,16 +49,18 @@ pub fn run(args: ShakeArgs) -> Result<(), CliError> {
         scene.run.t_end,
         &scene.run.ode(),
     );
-    print_summary(&scene, &run);
+    super::say(&summary(&scene, &run));
     super::write_csv(&args.common, &run.trajectory)?;
     super::failure(&run.trajectory)
 }
 
 /// Summary figures of a shake run: frequency, amplitude per cycle, halt, energy drift.
-pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
+pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
+    let mut out = String::new();
     let p = &scene.params;
     let traj = &run.trajectory;
-    println!(
+    let _ = writeln!(
+        out,
         "shake {} ({} strategy, φ₊ = {:.1}°, φ₋ = {:.1}°, x0 = {} m, {} s)",
         scene.name,
         p.strategy.name(),
@@ -73,10 +76,18 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
     );
     let points = analysis::turning_points(&t, &x, &v);
     match analysis::frequency(&points) {
-        Some(f) => println!("  frequency (between maxima):    {f:.4} Hz"),
-        None => println!("  frequency:                     fewer than two maxima in the run"),
+        Some(f) => {
+            let _ = writeln!(out, "  frequency (between maxima):    {f:.4} Hz");
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "  frequency:                     fewer than two maxima in the run"
+            );
+        }
     }
-    println!(
+    let _ = writeln!(
+        out,
         "  small-amplitude frequency:     {:.4} Hz at φ₋, {:.4} Hz at φ₊ (eq. 24 with h → 0: {:.4} Hz)",
         p.small_amplitude_frequency(p.phi_minus),
         p.small_amplitude_frequency(p.phi_plus),
@@ -85,14 +96,15 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
     let gains = analysis::amplitude_per_cycle(&points);
     if !gains.is_empty() {
         let list: Vec<String> = gains.iter().map(|g| format!("{:+.3}", g * 1e3)).collect();
-        println!(
+        let _ = writeln!(
+            out,
             "  amplitude change per cycle:    [{}] mm (eq. 29: ±{:.3} mm)",
             list.join(", "),
             p.amplitude_change_per_cycle() * 1e3
         );
     }
     if let Some(s) = traj.samples.iter().find(|s| s.x.abs() >= 0.1) {
-        println!("  reaches |x| = 10 cm at:        t = {:.4} s", s.t);
+        let _ = writeln!(out, "  reaches |x| = 10 cm at:        t = {:.4} s", s.t);
     }
     // The paper's measure (§3.1): complete oscillations since t = 0 over their duration.
     let maxima: Vec<_> = run
@@ -101,7 +113,8 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
         .filter(|s| s.phi_after == p.posture(-1.0))
         .collect();
     if let Some(last) = maxima.last() {
-        println!(
+        let _ = writeln!(
+            out,
             "  {} oscillations from t = 0:     {:.4} s, {:.4} Hz (maximum {:.2} mm)",
             maxima.len(),
             last.t,
@@ -109,16 +122,23 @@ pub fn print_summary(scene: &ShakeScene, run: &ShakeRun) {
             last.x * 1e3
         );
     }
-    println!("  turning points (switches):     {}", run.switches.len());
+    let _ = writeln!(
+        out,
+        "  turning points (switches):     {}",
+        run.switches.len()
+    );
     if let crate::trajectory::RunEnd::Halted { t, position } = traj.end {
-        println!(
+        let _ = writeln!(
+            out,
             "  halted (Filippov pseudo-equilibrium) at t = {t:.6} s, x = {:.4} mm (between 0 and h sin φ₊ = {:.4} mm)",
             position * 1e3,
             p.leg_length * p.phi_plus.sin() * 1e3
         );
     }
-    println!(
+    let _ = writeln!(
+        out,
         "  energy (10) drift within swings: {:.2e} (relative)",
         shake::energy_drift_within_swings(p, traj)
     );
+    out
 }

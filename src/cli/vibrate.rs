@@ -6,6 +6,7 @@ use crate::model::vibrate::{self, StrandWeb, Web};
 use crate::scene::{self, Overrides, VibrateScene};
 use crate::trajectory::{Trajectory, VibrateSample};
 use clap::Parser;
+use std::fmt::Write;
 
 /// Vibrate in the plane of the web on N radial strands that pull only when stretched
 /// (eq. 15), or on the continuum web of infinitely many strands (--strings inf, eq. 23).
@@ -82,19 +83,21 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
         scene.run.t_end,
         &scene.run.ode(),
     );
-    print_summary(&scene, &trajectory);
+    super::say(&summary(&scene, &trajectory));
     super::write_csv(&args.common, &trajectory)?;
     super::failure(&trajectory)
 }
 
 /// Summary figures of a vibrate run: frequency, orbit class, taut strands, energy drift.
-pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) {
+pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> String {
+    let mut out = String::new();
     let web = &scene.web;
     let description = match web {
         Web::Strands(w) => format!("{} strands", w.strand_count()),
         Web::Continuum(_) => "continuum web".to_string(),
     };
-    println!(
+    let _ = writeln!(
+        out,
         "vibrate {} ({description}, initial (x, ẋ, y, ẏ) = ({}, {}, {}, {}), {} s)",
         scene.name,
         scene.initial.x,
@@ -114,13 +117,14 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
     );
     for (name, q, v) in [("x", &x, &vx), ("y", &y, &vy)] {
         if let Some(f) = analysis::frequency(&analysis::turning_points(&t, q, v)) {
-            println!("  frequency in {name}:              {f:.4} Hz");
+            let _ = writeln!(out, "  frequency in {name}:              {f:.4} Hz");
         }
     }
     match web {
         Web::Strands(w) if is_regular(w) && w.strand_count() >= 3 => {
             let a = w.anchors[0][0].hypot(w.anchors[0][1]) - w.natural_length;
-            println!(
+            let _ = writeln!(
+                out,
                 "  small-oscillation frequency (16): {:.4} Hz",
                 StrandWeb::regular_frequency(
                     w.strand_count(),
@@ -131,15 +135,19 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
                 )
             );
         }
-        Web::Continuum(c) => println!(
-            "  small-r frequency √A/2π (37): {:.4} Hz; radial frequency about a circular orbit √A/π: {:.4} Hz",
-            c.small_r_rate().sqrt() / std::f64::consts::TAU,
-            c.radial_frequency()
-        ),
+        Web::Continuum(c) => {
+            let _ = writeln!(
+                out,
+                "  small-r frequency √A/2π (37): {:.4} Hz; radial frequency about a circular orbit √A/π: {:.4} Hz",
+                c.small_r_rate().sqrt() / std::f64::consts::TAU,
+                c.radial_frequency()
+            );
+        }
         _ => {}
     }
     let (class, reversals) = analysis::orbit_class(&x, &y, &vx, &vy);
-    println!(
+    let _ = writeln!(
+        out,
         "  orbit class:                  {} (angular momentum about the centre changes sign {reversals} times)",
         class.name()
     );
@@ -148,8 +156,9 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    println!(
-        "  taut {}:            between {lo} and {hi}",
+    let _ = writeln!(
+        out,
+        "  taut {}:            between {lo:.4} and {hi:.4}",
         if matches!(web, Web::Continuum(_)) {
             "fraction"
         } else {
@@ -160,10 +169,12 @@ pub fn print_summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample
         .map(|i| web.energy(x[i], y[i], vx[i], vy[i]))
         .collect();
     let e0 = energy.first().copied().unwrap_or(0.0);
-    println!(
+    let _ = writeln!(
+        out,
         "  energy drift:                 {:.2e} (relative to {e0:.4e} J)",
         analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE)
     );
+    out
 }
 
 fn is_regular(web: &StrandWeb) -> bool {

@@ -6,6 +6,7 @@ use crate::model::whirl::{self, Formulation};
 use crate::scene::{self, Overrides, WhirlScene};
 use crate::trajectory::{Trajectory, WhirlSample};
 use clap::Parser;
+use std::fmt::Write;
 
 /// Whirl beneath a support: a spherical pendulum whose pivot circles at radius b with
 /// angular speed ω (§3.2). Without --scene, runs eq. (34) with ω = 9 from Figure 4a/4b's
@@ -52,31 +53,36 @@ pub fn run(args: WhirlArgs) -> Result<(), CliError> {
         &scene.run.ode(),
         Formulation::Cartesian,
     );
-    print_summary(&scene, &trajectory);
+    super::say(&summary(&scene, &trajectory));
     super::write_csv(&args.common, &trajectory)?;
     super::failure(&trajectory)
 }
 
 /// Summary figures of a whirl run: relative equilibria, height, web contacts, Jacobi drift.
-pub fn print_summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) {
+pub fn summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> String {
+    let mut out = String::new();
     let p = &scene.params;
-    println!(
+    let _ = writeln!(
+        out,
         "whirl {} (ω = {} rad/s, ℓ = {} m, b = {} m, g = {} m/s², {} s)",
         scene.name, p.omega, p.leg_length, p.pivot_radius, p.gravity, scene.run.t_end
     );
     let theta_plus = p.theta_plus();
     let theta_minus = p.theta_minus();
-    println!(
+    let _ = writeln!(
+        out,
         "  θ₊ (ζ = 0):   {theta_plus:.6} rad, growth rate {:.2e} 1/s ({})",
         p.growth_rate(theta_plus, 0.0),
         stability(p.growth_rate(theta_plus, 0.0))
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  θ₋ (ζ = π):   {theta_minus:.6} rad, growth rate {:.3} 1/s ({})",
         p.growth_rate(theta_minus, std::f64::consts::PI),
         stability(p.growth_rate(theta_minus, std::f64::consts::PI))
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  fold of eq. (33): ω = {:.4} rad/s (formula), extra pair present now: {}",
         p.fold_omega_formula(),
         !p.fold_pair().is_empty()
@@ -88,13 +94,14 @@ pub fn print_summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
             (a.min(t), b.max(t))
         });
-    println!("  θ range:      [{lo:.4}, {hi:.4}] rad");
+    let _ = writeln!(out, "  θ range:      [{lo:.4}, {hi:.4}] rad");
     let z_max = samples
         .iter()
         .map(|s| s.position[2])
         .fold(f64::NEG_INFINITY, f64::max);
     let above: Vec<&WhirlSample> = samples.iter().filter(|s| s.position[2] > 0.0).collect();
-    println!(
+    let _ = writeln!(
+        out,
         "  highest z:    {:.5} m ({})",
         z_max,
         if above.is_empty() {
@@ -111,11 +118,13 @@ pub fn print_summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) {
         .iter()
         .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
         .collect();
-    println!(
+    let _ = writeln!(
+        out,
         "  Jacobi integral drift: {:.2e} J/kg (of {:.4e})",
         analysis::drift(&jacobi),
         jacobi.first().copied().unwrap_or(0.0)
     );
+    out
 }
 
 fn stability(growth_rate: f64) -> &'static str {

@@ -182,30 +182,47 @@ pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64
     if b <= a {
         return 0.0;
     }
-    fn step(
-        f: &dyn Fn(f64) -> f64,
-        a: f64,
-        b: f64,
-        fa: f64,
-        fm: f64,
-        fb: f64,
-        whole: f64,
-        tol: f64,
-        depth: u32,
-    ) -> f64 {
-        let m = 0.5 * (a + b);
-        let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
-        let (flm, frm) = (f(lm), f(rm));
-        let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
-        let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
-        let delta = left + right - whole;
-        if depth == 0 || delta.abs() <= 15.0 * tol {
-            return left + right + delta / 15.0;
-        }
-        step(f, a, m, fa, flm, fm, left, 0.5 * tol, depth - 1)
-            + step(f, m, b, fm, frm, fb, right, 0.5 * tol, depth - 1)
+    let (fa, fm, fb) = (f(a), f(0.5 * (a + b)), f(b));
+    simpson_panel(f, Panel { a, b, fa, fm, fb }, tol, 40)
+}
+
+/// An interval with its end and mid values, for [`adaptive_simpson`].
+#[derive(Clone, Copy)]
+struct Panel {
+    a: f64,
+    b: f64,
+    fa: f64,
+    fm: f64,
+    fb: f64,
+}
+
+impl Panel {
+    fn simpson(&self) -> f64 {
+        (self.b - self.a) / 6.0 * (self.fa + 4.0 * self.fm + self.fb)
     }
-    let (fa, fb, fm) = (f(a), f(b), f(0.5 * (a + b)));
-    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
-    step(f, a, b, fa, fm, fb, whole, tol, 40)
+}
+
+fn simpson_panel(f: &dyn Fn(f64) -> f64, p: Panel, tol: f64, depth: u32) -> f64 {
+    let m = 0.5 * (p.a + p.b);
+    let left = Panel {
+        a: p.a,
+        b: m,
+        fa: p.fa,
+        fm: f(0.5 * (p.a + m)),
+        fb: p.fm,
+    };
+    let right = Panel {
+        a: m,
+        b: p.b,
+        fa: p.fm,
+        fm: f(0.5 * (m + p.b)),
+        fb: p.fb,
+    };
+    let (l, r) = (left.simpson(), right.simpson());
+    let delta = l + r - p.simpson();
+    // Richardson: the two halves are 16× more accurate than the whole.
+    if depth == 0 || delta.abs() <= 15.0 * tol {
+        return l + r + delta / 15.0;
+    }
+    simpson_panel(f, left, 0.5 * tol, depth - 1) + simpson_panel(f, right, 0.5 * tol, depth - 1)
 }
