@@ -1,12 +1,18 @@
 //! The ODE crate behind one small interface: integrate a system to a fixed sample grid,
 //! locate events exactly, and let an event switch the model or stop the run.
 //!
-//! The solver is `differential-equations`' DOP853 (Dormand–Prince 8(5,3), adaptive step,
-//! seventh-order dense output). We drive it through our own [`Solout`] rather than the
-//! crate's `EventSolout` for two measured reasons: that one skips root detection on the
-//! first accepted step and cannot change the state at an event, while the shake needs
-//! both (a turning point can fall in the first step, and the leg angle is switched
-//! there). Events are still located on the solver's own dense output, by Brent's method.
+//! The solver is `differential-equations`' Verner 9(8) pair with its ninth-order
+//! interpolant (`rkv989e`: adaptive step, dense output). Not the crate's DOP853: its dense
+//! output is far less accurate than its steps — on a harmonic oscillator at rtol 1e-10 the
+//! step ends are good to 6e-11 but interpolated points only to 4.7e-7, while rkv989e gives
+//! 6e-12 at both for 1.6× the function evaluations (docs/validation.md). Every sample and
+//! every event time here comes from the dense output, so its accuracy is what matters.
+//!
+//! We drive the solver through our own [`Solout`] rather than the crate's `EventSolout`:
+//! that one skips root detection on the first accepted step and cannot change the state at
+//! an event, while the shake needs both (a turning point can fall in the first step, and
+//! the leg angle is switched there). Events are located on the dense output by Brent's
+//! method.
 
 use crate::trajectory::RunEnd;
 use differential_equations::control::ControlFlag;
@@ -394,7 +400,7 @@ where
         return solout.run;
     }
     let system = RhsFn(rhs);
-    let mut method = ExplicitRungeKutta::dop853()
+    let mut method = ExplicitRungeKutta::rkv989e()
         .rtol(settings.rtol)
         .atol(settings.atol)
         .max_steps(50_000_000);
@@ -413,4 +419,86 @@ where
         }
     }
     run
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn oscillator(_: f64, y: &State<2>) -> State<2> {
+        State::<2>::new(y[1], -y[0])
+    }
+
+    /// Zero crossings of cos t: events at π/2 + nπ, counted and restarted.
+    struct Crossings(Vec<f64>);
+    impl Events<2> for Crossings {
+        fn count(&self) -> usize {
+            1
+        }
+        fn value(&self, _: usize, _: f64, y: &State<2>) -> f64 {
+            y[0]
+        }
+        fn on_event(&mut self, _: usize, t: f64, y: &State<2>) -> EventAction<2> {
+            self.0.push(t);
+            EventAction::Restart(*y)
+        }
+    }
+
+    #[test]
+    fn events_are_located_on_the_dense_output_including_the_first_step() {
+        let settings = OdeSettings { rtol: 1e-12, atol: 1e-14, sample_dt: 0.01, max_step: f64::INFINITY };
+        let mut events = Crossings(Vec::new());
+        // Starting just before the first root puts it in the first step.
+        let t0 = PI / 2.0 - 1e-3;
+        let run = integrate(oscillator, t0, State::<2>::new(t0.cos(), -t0.sin()), t0 + 10.0, &settings, &mut events);
+        assert_eq!(run.end, OdeEnd::Completed);
+        assert_eq!(events.0.len(), 4, "{:?}", events.0);
+        for (n, t) in events.0.iter().enumerate() {
+            assert!((t - (PI / 2.0 + n as f64 * PI)).abs() < 1e-10, "root {n} at {t}");
+        }
+        // Samples on the grid from t0, matching cos t.
+        for (t, y) in run.t.iter().zip(&run.y) {
+            assert!((y[0] - t.cos()).abs() < 1e-9);
+        }
+        assert_eq!(run.t.len(), 1001);
+    }
+
+    struct StopAtSecond(usize);
+    impl Events<2> for StopAtSecond {
+        fn count(&self) -> usize {
+            1
+        }
+        fn value(&self, _: usize, _: f64, y: &State<2>) -> f64 {
+            y[1]
+        }
+        fn on_event(&mut self, _: usize, _: f64, y: &State<2>) -> EventAction<2> {
+            self.0 += 1;
+            if self.0 == 2 { EventAction::Stop } else { EventAction::Restart(-*y) }
+        }
+    }
+
+    #[test]
+    fn an_event_can_change_the_state_or_stop_the_run() {
+        let settings = OdeSettings { rtol: 1e-12, atol: 1e-14, sample_dt: 0.01, max_step: f64::INFINITY };
+        // y = sin t: ẏ = 0 at π/2, where we flip the state (y → −y, so −1), then at 3π/2
+        // of the flipped motion (t = 3π/2, y back at... ) we stop.
+        let run = integrate(oscillator, 0.0, State::<2>::new(0.0, 1.0), 20.0, &settings, &mut StopAtSecond(0));
+        let OdeEnd::Stopped { t, y } = run.end else { panic!("{:?}", run.end) };
+        assert!((t - 3.0 * PI / 2.0).abs() < 1e-9, "{t}");
+        assert!((y[0] - 1.0).abs() < 1e-9, "{y:?}");
+        assert!(*run.t.last().unwrap() <= t);
+    }
+
+    #[test]
+    fn a_non_finite_state_ends_the_run_with_the_valid_samples() {
+        // ẏ = y² from 1 blows up at t = 1.
+        let settings = OdeSettings { rtol: 1e-8, atol: 1e-10, sample_dt: 0.01, max_step: f64::INFINITY };
+        let run = integrate(|_, y: &State<1>| State::<1>::new(y[0] * y[0]), 0.0, State::<1>::new(1.0), 2.0, &settings, &mut NoEvents);
+        assert!(matches!(run.end, OdeEnd::NonFinite { .. } | OdeEnd::SolverFailed { .. }), "{:?}", run.end);
+        assert!(run.t.len() > 50 && *run.t.last().unwrap() < 1.0);
+        assert!(run.y.iter().all(|y| y[0].is_finite()));
+        let nan = integrate(oscillator, 0.0, State::<2>::new(f64::NAN, 0.0), 1.0, &settings, &mut NoEvents);
+        assert_eq!(nan.end, OdeEnd::NonFinite { t: 0.0 });
+    }
 }

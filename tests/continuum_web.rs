@@ -165,9 +165,9 @@ fn angular_momentum_and_energy_are_conserved_in_the_central_force() {
         .iter()
         .map(|s| Web::Continuum(web).energy(s.x, s.y, s.vx, s.vy))
         .collect();
-    assert!(analysis::drift(&momentum) / momentum[0].abs() < 1e-8);
+    assert!(analysis::drift(&momentum) / momentum[0].abs() < 1e-10);
     assert!(
-        analysis::drift(&energy) / energy[0] < 1e-7,
+        analysis::drift(&energy) / energy[0] < 1e-9,
         "{}",
         analysis::drift(&energy) / energy[0]
     );

@@ -7,8 +7,8 @@ use webdyn::model::shake::{self, ShakeInitial, ShakeParams, Strategy};
 use webdyn::ode::OdeSettings;
 use webdyn::trajectory::RunEnd;
 
-/// Tight settings for claims checked to 1e-8 and better (docs/validation.md: at rtol 1e-10
-/// DOP853's global error over a few cycles is ~1e-7 relative; at 1e-12, ~1e-9).
+/// Tight settings for the claims checked to 1e-9 and better (docs/validation.md: at
+/// rtol 1e-12 positions are good to ~1e-13 m).
 fn tight() -> OdeSettings {
     OdeSettings {
         rtol: 1e-12,
@@ -105,7 +105,7 @@ fn amplitude_grows_by_2h_sin_phi_each_cycle() {
     let mut previous = initial.x;
     for m in maxima {
         assert!(
-            (m - previous - gain).abs() < 1e-8,
+            (m - previous - gain).abs() < 1e-12,
             "maximum {m}, previous {previous}, gain {gain}"
         );
         previous = m;
@@ -120,7 +120,7 @@ fn each_swing_is_symmetric_about_h_sin_phi() {
     for s in &run.switches {
         let mirror = 2.0 * params.swing_centre(s.phi_before) - from;
         assert!(
-            (s.x - mirror).abs() < 1e-8,
+            (s.x - mirror).abs() < 1e-12,
             "turning point {} vs mirror image {mirror}",
             s.x
         );
@@ -139,7 +139,7 @@ fn figure_2_grows_from_1_mm_to_10_cm_in_four_oscillations_in_under_half_a_second
         .collect();
     let fourth = maxima[3];
     // Amplitude: x0 + 4 ΔA, about 10 cm.
-    assert!((fourth.x - (initial.x + 4.0 * params.amplitude_change_per_cycle())).abs() < 1e-8);
+    assert!((fourth.x - (initial.x + 4.0 * params.amplitude_change_per_cycle())).abs() < 1e-12);
     assert!((fourth.x - 0.1).abs() < 0.002, "{}", fourth.x);
     // Time: the sum of the eight swing durations from the quadrature of (10).
     let mut from = initial.x;
@@ -149,7 +149,7 @@ fn figure_2_grows_from_1_mm_to_10_cm_in_four_oscillations_in_under_half_a_second
         from = 2.0 * params.swing_centre(s.phi_before) - from;
     }
     assert!(
-        (fourth.t - expected_time).abs() < 1e-8,
+        (fourth.t - expected_time).abs() < 1e-9,
         "ODE {} s, quadrature {expected_time} s",
         fourth.t
     );
@@ -183,7 +183,7 @@ fn energy_10_is_conserved_within_each_swing() {
     let (params, initial) = figure2();
     let run = shake::solve(&params, &initial, 0.5, &tight());
     let drift = shake::energy_drift_within_swings(&params, &run.trajectory);
-    assert!(drift < 1e-7, "relative drift {drift}");
+    assert!(drift < 1e-11, "relative drift {drift}");
     // …and it changes at the switches: pumping does work on the web.
     let first = run.switches[1];
     let before = params.energy(first.x, 0.0, first.phi_before);
@@ -220,11 +220,11 @@ fn damping_strategy_halts_in_finite_time_between_0_and_h_sin_phi_plus() {
         x = 2.0 * params.swing_centre(phi) - x;
     }
     assert!(
-        (position - x).abs() < 1e-8,
+        (position - x).abs() < 1e-12,
         "ODE halts at {position}, swing map at {x}"
     );
     assert!(
-        (t - time).abs() < 1e-8,
+        (t - time).abs() < 1e-9,
         "ODE halts at t = {t}, quadrature {time}"
     );
     // After the halt the body rests (no chattering), up to the end of the run.
@@ -255,7 +255,7 @@ fn damping_from_figure_2s_final_amplitude_retraces_the_pump() {
     let RunEnd::Halted { position, .. } = run.trajectory.end else {
         panic!("no halt")
     };
-    assert!((position - 0.001).abs() < 1e-7, "{position}");
+    assert!((position - 0.001).abs() < 1e-12, "{position}");
 }
 
 #[test]

@@ -120,8 +120,8 @@ fn energy_is_conserved_across_slack_transitions() {
             .map(|s| web.energy(s.x, s.y, s.vx, s.vy))
             .collect();
         let drift = analysis::drift(&energy) / energy[0];
-        // Measured 2.3e-8 for 5a at rtol 1e-12 over 33 cycles (docs/validation.md).
-        assert!(drift < 1e-7, "{initial:?}: relative drift {drift}");
+        // Measured 4.6e-11 for 5a at rtol 1e-12 over 33 cycles (docs/validation.md).
+        assert!(drift < 1e-9, "{initial:?}: relative drift {drift}");
     }
 }
 

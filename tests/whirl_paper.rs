@@ -113,7 +113,7 @@ fn angle_and_cartesian_formulations_agree_on_figure_4() {
         let agreement = analysis::agreement(&angles, &cartesian);
         assert_eq!(agreement.samples, 20_001);
         assert!(
-            agreement.max_position_error < 1e-7,
+            agreement.max_position_error < 1e-9,
             "ω = {omega}: {agreement:?}"
         );
     }
@@ -134,9 +134,8 @@ fn jacobi_integral_is_conserved() {
             .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
             .collect();
         let drift = analysis::drift(&jacobi) / jacobi[0].abs();
-        // The Cartesian form holds |r| = ℓ only to the solver's accuracy; 1e-7 covers the
-        // measured 2e-8 at ω = 12 (docs/validation.md).
-        assert!(drift < 1e-7, "ω = {omega}: relative drift {drift}");
+        // Measured 5.5e-12 at ω = 12 (docs/validation.md).
+        assert!(drift < 1e-10, "ω = {omega}: relative drift {drift}");
     }
 }
 
