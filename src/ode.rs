@@ -447,15 +447,30 @@ mod tests {
 
     #[test]
     fn events_are_located_on_the_dense_output_including_the_first_step() {
-        let settings = OdeSettings { rtol: 1e-12, atol: 1e-14, sample_dt: 0.01, max_step: f64::INFINITY };
+        let settings = OdeSettings {
+            rtol: 1e-12,
+            atol: 1e-14,
+            sample_dt: 0.01,
+            max_step: f64::INFINITY,
+        };
         let mut events = Crossings(Vec::new());
         // Starting just before the first root puts it in the first step.
         let t0 = PI / 2.0 - 1e-3;
-        let run = integrate(oscillator, t0, State::<2>::new(t0.cos(), -t0.sin()), t0 + 10.0, &settings, &mut events);
+        let run = integrate(
+            oscillator,
+            t0,
+            State::<2>::new(t0.cos(), -t0.sin()),
+            t0 + 10.0,
+            &settings,
+            &mut events,
+        );
         assert_eq!(run.end, OdeEnd::Completed);
         assert_eq!(events.0.len(), 4, "{:?}", events.0);
         for (n, t) in events.0.iter().enumerate() {
-            assert!((t - (PI / 2.0 + n as f64 * PI)).abs() < 1e-10, "root {n} at {t}");
+            assert!(
+                (t - (PI / 2.0 + n as f64 * PI)).abs() < 1e-10,
+                "root {n} at {t}"
+            );
         }
         // Samples on the grid from t0, matching cos t.
         for (t, y) in run.t.iter().zip(&run.y) {
@@ -474,17 +489,35 @@ mod tests {
         }
         fn on_event(&mut self, _: usize, _: f64, y: &State<2>) -> EventAction<2> {
             self.0 += 1;
-            if self.0 == 2 { EventAction::Stop } else { EventAction::Restart(-*y) }
+            if self.0 == 2 {
+                EventAction::Stop
+            } else {
+                EventAction::Restart(-*y)
+            }
         }
     }
 
     #[test]
     fn an_event_can_change_the_state_or_stop_the_run() {
-        let settings = OdeSettings { rtol: 1e-12, atol: 1e-14, sample_dt: 0.01, max_step: f64::INFINITY };
+        let settings = OdeSettings {
+            rtol: 1e-12,
+            atol: 1e-14,
+            sample_dt: 0.01,
+            max_step: f64::INFINITY,
+        };
         // y = sin t: ẏ = 0 at π/2, where we flip the state (y → −y, so −1), then at 3π/2
         // of the flipped motion (t = 3π/2, y back at... ) we stop.
-        let run = integrate(oscillator, 0.0, State::<2>::new(0.0, 1.0), 20.0, &settings, &mut StopAtSecond(0));
-        let OdeEnd::Stopped { t, y } = run.end else { panic!("{:?}", run.end) };
+        let run = integrate(
+            oscillator,
+            0.0,
+            State::<2>::new(0.0, 1.0),
+            20.0,
+            &settings,
+            &mut StopAtSecond(0),
+        );
+        let OdeEnd::Stopped { t, y } = run.end else {
+            panic!("{:?}", run.end)
+        };
         assert!((t - 3.0 * PI / 2.0).abs() < 1e-9, "{t}");
         assert!((y[0] - 1.0).abs() < 1e-9, "{y:?}");
         assert!(*run.t.last().unwrap() <= t);
@@ -493,12 +526,38 @@ mod tests {
     #[test]
     fn a_non_finite_state_ends_the_run_with_the_valid_samples() {
         // ẏ = y² from 1 blows up at t = 1.
-        let settings = OdeSettings { rtol: 1e-8, atol: 1e-10, sample_dt: 0.01, max_step: f64::INFINITY };
-        let run = integrate(|_, y: &State<1>| State::<1>::new(y[0] * y[0]), 0.0, State::<1>::new(1.0), 2.0, &settings, &mut NoEvents);
-        assert!(matches!(run.end, OdeEnd::NonFinite { .. } | OdeEnd::SolverFailed { .. }), "{:?}", run.end);
+        let settings = OdeSettings {
+            rtol: 1e-8,
+            atol: 1e-10,
+            sample_dt: 0.01,
+            max_step: f64::INFINITY,
+        };
+        let run = integrate(
+            |_, y: &State<1>| State::<1>::new(y[0] * y[0]),
+            0.0,
+            State::<1>::new(1.0),
+            2.0,
+            &settings,
+            &mut NoEvents,
+        );
+        assert!(
+            matches!(
+                run.end,
+                OdeEnd::NonFinite { .. } | OdeEnd::SolverFailed { .. }
+            ),
+            "{:?}",
+            run.end
+        );
         assert!(run.t.len() > 50 && *run.t.last().unwrap() < 1.0);
         assert!(run.y.iter().all(|y| y[0].is_finite()));
-        let nan = integrate(oscillator, 0.0, State::<2>::new(f64::NAN, 0.0), 1.0, &settings, &mut NoEvents);
+        let nan = integrate(
+            oscillator,
+            0.0,
+            State::<2>::new(f64::NAN, 0.0),
+            1.0,
+            &settings,
+            &mut NoEvents,
+        );
         assert_eq!(nan.end, OdeEnd::NonFinite { t: 0.0 });
     }
 }

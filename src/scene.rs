@@ -167,6 +167,7 @@ struct RawShake {
     x0: Option<f64>,
     v0: Option<f64>,
     phi0_deg: Option<f64>,
+    damping: Option<f64>,
 }
 
 #[derive(Debug, Default, Clone, Deserialize)]
@@ -485,6 +486,9 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
         phi_plus: angle("shake.phi_plus_deg", s.phi_plus_deg, 30.0)?,
         phi_minus: angle("shake.phi_minus_deg", s.phi_minus_deg, 0.0)?,
         strategy,
+        damping: c.number("shake.damping", s.damping, 0.0, "[0, ∞) N·s/m", |v| {
+            v >= 0.0
+        })?,
     };
     if params.leg_length >= params.anchor_height {
         return Err(c.error(

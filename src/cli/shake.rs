@@ -95,7 +95,13 @@ pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
     );
     let gains = analysis::amplitude_per_cycle(&points);
     if !gains.is_empty() {
-        let list: Vec<String> = gains.iter().map(|g| format!("{:+.3}", g * 1e3)).collect();
+        let mut list: Vec<String> = gains.iter().map(|g| format!("{:+.3}", g * 1e3)).collect();
+        if list.len() > 10 {
+            let tail = list.split_off(list.len() - 3);
+            list.truncate(5);
+            list.push("…".into());
+            list.extend(tail);
+        }
         let _ = writeln!(
             out,
             "  amplitude change per cycle:    [{}] mm (eq. 29: ±{:.3} mm)",
@@ -135,10 +141,23 @@ pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
             p.leg_length * p.phi_plus.sin() * 1e3
         );
     }
-    let _ = writeln!(
-        out,
-        "  energy (10) drift within swings: {:.2e} (relative)",
-        shake::energy_drift_within_swings(p, traj)
-    );
+    let change = shake::energy_drift_within_swings(p, traj);
+    if p.damping > 0.0 {
+        let _ = writeln!(
+            out,
+            "  energy lost within a swing:    up to {change:.2e} (relative; damping c = {} N·s/m)",
+            p.damping
+        );
+        let _ = writeln!(
+            out,
+            "  balanced amplitude (linear estimate): {:.4} m",
+            p.balanced_amplitude()
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "  energy (10) drift within swings: {change:.2e} (relative)"
+        );
+    }
     out
 }

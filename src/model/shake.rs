@@ -48,6 +48,9 @@ pub struct ShakeParams {
     pub phi_minus: f64,
     /// Which posture goes with which direction of swing.
     pub strategy: Strategy,
+    /// Viscous damping c of the web's motion, N·s/m: adds −c ẋ to eq. (9). The paper has
+    /// none (0); §3.1 expects dissipation to limit the amplitude, which this measures.
+    pub damping: f64,
 }
 
 impl ShakeParams {
@@ -62,6 +65,7 @@ impl ShakeParams {
             phi_plus: 30f64.to_radians(),
             phi_minus: 0.0,
             strategy: Strategy::Pump,
+            damping: 0.0,
         }
     }
 
@@ -88,6 +92,16 @@ impl ShakeParams {
     /// Centre of the swing with posture φ, m: the equilibrium x = h sin φ (§3.1).
     pub fn swing_centre(&self, phi: f64) -> f64 {
         self.leg_length * phi.sin()
+    }
+
+    /// Amplitude at which pumping balances a small damping c, m: each cycle adds
+    /// 2h(sin φ₊ − sin φ₋) (eq. 29) and removes 2πζA with damping ratio ζ = c/(2mω), so
+    /// A* = 2h(sin φ₊ − sin φ₋)/(2πζ), with ω the small-amplitude angular frequency at φ₋.
+    /// A linear estimate: the web stiffens with amplitude (docs/paper-notes.md).
+    pub fn balanced_amplitude(&self) -> f64 {
+        let omega = std::f64::consts::TAU * self.small_amplitude_frequency(self.phi_minus);
+        let ratio = self.damping / (2.0 * self.mass * omega);
+        self.amplitude_change_per_cycle() / (std::f64::consts::TAU * ratio)
     }
 
     /// Small-amplitude frequency about x = h sin φ, Hz, from linearising eq. (9) exactly:
@@ -250,7 +264,9 @@ pub fn solve(
     } else {
         let p = *params;
         ode::integrate(
-            move |_, y: &State<3>| State::<3>::new(y[1], p.force(y[0], y[2]) / p.mass, 0.0),
+            move |_, y: &State<3>| {
+                State::<3>::new(y[1], (p.force(y[0], y[2]) - p.damping * y[1]) / p.mass, 0.0)
+            },
             0.0,
             y0,
             t_end,
@@ -307,7 +323,8 @@ pub fn solve(
 }
 
 /// Largest relative change of the energy (10) within any one swing (a stretch of samples
-/// with the same leg angle): zero for the exact solution, so a measure of solver error.
+/// with the same leg angle): zero for the exact undamped solution, so a measure of solver
+/// error (with `damping` > 0 it is the energy dissipated instead).
 pub fn energy_drift_within_swings(
     params: &ShakeParams,
     trajectory: &Trajectory<ShakeSample>,
