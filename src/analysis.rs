@@ -16,12 +16,14 @@ pub struct TurningPoint {
 }
 
 /// Turning points of a coordinate sampled at `t` with values `q` and velocities `v`.
-/// Samples where the velocity is exactly zero (a body at rest) are skipped.
+/// Velocities within 1e-9 of the run's largest are treated as zero (a body at rest, or an
+/// overdamped approach whose velocity only rounding flips), and skipped.
 pub fn turning_points(t: &[f64], q: &[f64], v: &[f64]) -> Vec<TurningPoint> {
     let mut points = Vec::new();
     let mut last: Option<usize> = None;
+    let rest = 1e-9 * v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for i in 0..t.len() {
-        if v[i] == 0.0 {
+        if v[i].abs() <= rest {
             continue;
         }
         if let Some(j) = last
@@ -92,30 +94,35 @@ impl OrbitClass {
     }
 }
 
-/// Box or loop, from the sign of the angular momentum x ẏ − y ẋ over the run; also the
-/// number of times it changes sign.
+/// Box or loop, from the angular momentum L = x ẏ − y ẋ about the centre over the run: a
+/// loop keeps L of one sign and away from zero (above 1e-3 of max|r|·max|v|); anything else —
+/// L changing sign, or a straight-line swing with L ≈ 0 — is a box. Also returns how often
+/// L changes sign (ignoring values below 1e-9 of that scale, which are rounding).
 pub fn orbit_class(x: &[f64], y: &[f64], vx: &[f64], vy: &[f64]) -> (OrbitClass, usize) {
     let momentum: Vec<f64> = (0..x.len()).map(|i| x[i] * vy[i] - y[i] * vx[i]).collect();
-    let sign = momentum
-        .iter()
-        .copied()
-        .find(|l| *l != 0.0)
-        .map(f64::signum)
-        .unwrap_or(0.0);
+    let reach = (0..x.len()).map(|i| x[i].hypot(y[i])).fold(0.0, f64::max);
+    let speed = (0..x.len()).map(|i| vx[i].hypot(vy[i])).fold(0.0, f64::max);
+    let scale = reach * speed;
     let mut reversals = 0;
-    let mut current = sign;
+    let mut current = 0.0;
     for l in &momentum {
-        if *l != 0.0 && l.signum() != current {
-            reversals += 1;
+        if l.abs() > 1e-9 * scale {
+            if current != 0.0 && l.signum() != current {
+                reversals += 1;
+            }
             current = l.signum();
         }
     }
-    let class = if sign != 0.0 && reversals == 0 {
-        OrbitClass::Loop
-    } else {
-        OrbitClass::Box
-    };
-    (class, reversals)
+    let sign = momentum.first().copied().unwrap_or(0.0).signum();
+    let circulates = scale > 0.0 && momentum.iter().all(|l| l * sign > 1e-3 * scale);
+    (
+        if circulates {
+            OrbitClass::Loop
+        } else {
+            OrbitClass::Box
+        },
+        reversals,
+    )
 }
 
 /// Largest |I(t) − I(0)| of a first integral along a run, in its own units.

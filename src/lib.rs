@@ -12,5 +12,6 @@ pub mod cli;
 pub mod model;
 pub mod ode;
 pub mod record;
+pub mod report;
 pub mod scene;
 pub mod trajectory;
