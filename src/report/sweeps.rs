@@ -110,12 +110,15 @@ fn orbit_starts(sizes: &SweepSizes) -> Vec<VibrateInitial> {
     starts
 }
 
+/// One classified run: the start, its orbit class and its angular-momentum reversals.
+type Classified = (VibrateInitial, OrbitClass, usize);
+
+/// One stabilimentum run: the start, the major axis from the vertical (rad), the
+/// anisotropy and the orbit class.
+type Oriented = (VibrateInitial, f64, f64, OrbitClass);
+
 /// Box-versus-loop fraction for one web over a set of starts, with per-run rows.
-fn classify(
-    web: &Web,
-    starts: &[VibrateInitial],
-    t_end: f64,
-) -> Vec<(VibrateInitial, OrbitClass, usize)> {
+fn classify(web: &Web, starts: &[VibrateInitial], t_end: f64) -> Vec<Classified> {
     starts
         .iter()
         .map(|initial| {
