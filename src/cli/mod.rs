@@ -9,7 +9,7 @@ pub mod whirl;
 
 use crate::record;
 use crate::scene::{Overrides, SceneError};
-use crate::trajectory::{Sample, Trajectory};
+use crate::trajectory::{Sample, Solver, Trajectory};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -25,10 +25,16 @@ pub struct CommonArgs {
     /// Spacing of the output samples, s [default: 0.001].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub sample_dt: Option<f64>,
-    /// Which solver runs the motion.
-    #[arg(long, value_enum, default_value_t = SolverChoice::Ode)]
+    /// Which solver runs the motion: the reduced ODEs, the rapier engine, or both side by
+    /// side (then the summary ends with their agreement).
+    #[arg(long, value_enum, default_value_t = SolverChoice::Both)]
     pub solver: SolverChoice,
-    /// Write the trajectory as CSV to FILE.
+    /// Engine step, s [default: 0.00025, from the convergence study in docs/validation.md;
+    /// scene key run.engine_dt]. Used as sample_dt / ceil(sample_dt / dt).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// Write the trajectory as CSV to FILE. With --solver both, writes <stem>-ode.csv and
+    /// <stem>-engine.csv beside FILE instead.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
 }
@@ -38,12 +44,39 @@ impl CommonArgs {
     pub fn overrides(&self, overrides: &mut Overrides) {
         overrides.number("run.t_end", "--t-end", self.t_end);
         overrides.number("run.sample_dt", "--sample-dt", self.sample_dt);
+        overrides.number("run.engine_dt", "--dt", self.dt);
+    }
+
+    /// Does this run use the ODE solver?
+    pub fn runs_ode(&self) -> bool {
+        matches!(self.solver, SolverChoice::Ode | SolverChoice::Both)
+    }
+
+    /// Does this run use the engine?
+    pub fn runs_engine(&self) -> bool {
+        matches!(self.solver, SolverChoice::Engine | SolverChoice::Both)
+    }
+
+    /// Where the CSV of `solver`'s trajectory goes: FILE itself with one solver, or
+    /// `<stem>-<solver>.csv` beside FILE with `--solver both`.
+    pub fn csv_path(&self, solver: Solver) -> Option<PathBuf> {
+        let path = self.csv.as_ref()?;
+        if self.solver != SolverChoice::Both {
+            return Some(path.clone());
+        }
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Some(path.with_file_name(format!("{stem}-{}.csv", solver.name())))
     }
 
     /// Refuse, before anything runs, an output path that cannot be written.
     pub fn check_outputs(&self) -> Result<(), CliError> {
-        if let Some(path) = &self.csv {
-            check_output("--csv", path)?;
+        for solver in [Solver::Ode, Solver::Engine] {
+            if let Some(path) = self.csv_path(solver) {
+                check_output("--csv", &path)?;
+            }
         }
         Ok(())
     }
@@ -54,6 +87,10 @@ impl CommonArgs {
 pub enum SolverChoice {
     /// The paper's reduced ODEs.
     Ode,
+    /// The rapier rigid-body scene.
+    Engine,
+    /// Both, side by side, with their agreement.
+    Both,
 }
 
 /// Why a command did not succeed.
@@ -97,7 +134,7 @@ fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
 
 /// Write the CSV if asked for.
 pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Result<(), CliError> {
-    if let Some(path) = &args.csv {
+    if let Some(path) = &args.csv_path(trajectory.solver) {
         record::csv::write(path, trajectory).map_err(|e| {
             CliError::RunFailed(format!("--csv {}: writing failed: {e}", path.display()))
         })?;
@@ -119,6 +156,42 @@ pub fn failure<S: Sample>(trajectory: &Trajectory<S>) -> Result<(), CliError> {
         ))),
         _ => Ok(()),
     }
+}
+
+/// The engine step a run uses, s: `--dt` or the scene's `run.engine_dt`, else `default`.
+pub fn engine_settings(
+    run: &crate::scene::RunSettings,
+    default: f64,
+) -> crate::engine::EngineSettings {
+    crate::engine::EngineSettings::new(run.engine_dt.unwrap_or(default))
+}
+
+/// The last lines of a `--solver both` summary: how far the two solvers' trajectories
+/// are apart, and each one's frequency and first-integral drift.
+pub fn print_agreement<S: Sample>(
+    ode: &Trajectory<S>,
+    engine: &Trajectory<S>,
+    frequency: [Option<f64>; 2],
+    drift: [f64; 2],
+    drift_unit: &str,
+) {
+    let a = crate::analysis::agreement(ode, engine);
+    println!("agreement (engine vs ode, {} common samples):", a.samples);
+    println!(
+        "  largest position error:       {:.3e} m at t = {:.4} s",
+        a.max_position_error, a.at
+    );
+    match frequency {
+        [Some(fo), Some(fe)] => println!(
+            "  frequency:                    ode {fo:.6} Hz, engine {fe:.6} Hz (error {:.2e} Hz)",
+            fe - fo
+        ),
+        _ => println!("  frequency:                    not measurable (fewer than two maxima)"),
+    }
+    println!(
+        "  first-integral drift:         ode {:.2e}, engine {:.2e} {drift_unit}",
+        drift[0], drift[1]
+    );
 }
 
 /// A comma-separated list of numbers given as one flag value (`--ic 0.04,0.01,0.01,0.05`).

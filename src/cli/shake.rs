@@ -2,8 +2,10 @@
 
 use super::{CliError, CommonArgs};
 use crate::analysis;
+use crate::engine;
 use crate::model::shake::{self, ShakeRun};
 use crate::scene::{self, Overrides, ShakeScene};
+use crate::trajectory::{RunEnd, ShakeSample, Trajectory};
 use clap::Parser;
 
 /// Shake the web out of its plane like a child pumping a swing (§2.2, §3.1). Without
@@ -38,19 +40,87 @@ pub fn scene(args: &ShakeArgs) -> Result<ShakeScene, CliError> {
     Ok(scene::load_shake(args.common.scene.as_deref(), &overrides)?)
 }
 
-/// Run the `shake` command.
+/// Run the `shake` command: the ODE, the engine or both, then summary and CSV.
 pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
     args.common.check_outputs()?;
-    let run = shake::solve(
-        &scene.params,
-        &scene.initial,
-        scene.run.t_end,
-        &scene.run.ode(),
+    let ode = args.common.runs_ode().then(|| {
+        shake::solve(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            &scene.run.ode(),
+        )
+    });
+    let engine = args.common.runs_engine().then(|| {
+        let settings = super::engine_settings(&scene.run, engine::defaults::SHAKE_DT);
+        let e = engine::shake::run(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            scene.run.sample_dt,
+            &settings,
+        );
+        println!(
+            "[engine: rapier, {} steps of {:.3e} s]",
+            e.stats.steps, e.stats.dt
+        );
+        ShakeRun {
+            trajectory: e.trajectory,
+            switches: e.switches,
+        }
+    });
+    for run in [&ode, &engine].into_iter().flatten() {
+        println!("[{}]", run.trajectory.solver);
+        print_summary(&scene, run);
+    }
+    if let (Some(o), Some(e)) = (&ode, &engine) {
+        let p = &scene.params;
+        super::print_agreement(
+            &o.trajectory,
+            &e.trajectory,
+            [frequency(&o.trajectory), frequency(&e.trajectory)],
+            [
+                shake::energy_drift_within_swings(p, &o.trajectory),
+                shake::energy_drift_within_swings(p, &e.trajectory),
+            ],
+            "(energy (10) within swings, relative)",
+        );
+        if let (
+            RunEnd::Halted {
+                t: to,
+                position: xo,
+            },
+            RunEnd::Halted {
+                t: te,
+                position: xe,
+            },
+        ) = (&o.trajectory.end, &e.trajectory.end)
+        {
+            println!(
+                "  halt:                         time error {:.2e} s, position error {:.2e} m",
+                te - to,
+                xe - xo
+            );
+        }
+    }
+    for run in [&ode, &engine].into_iter().flatten() {
+        super::write_csv(&args.common, &run.trajectory)?;
+    }
+    for run in [&ode, &engine].into_iter().flatten() {
+        super::failure(&run.trajectory)?;
+    }
+    Ok(())
+}
+
+/// Frequency between the maxima of x, Hz.
+fn frequency(trajectory: &Trajectory<ShakeSample>) -> Option<f64> {
+    let (t, x, v) = (
+        trajectory.times(),
+        trajectory.column("x").unwrap_or_default(),
+        trajectory.column("vx").unwrap_or_default(),
     );
-    print_summary(&scene, &run);
-    super::write_csv(&args.common, &run.trajectory)?;
-    super::failure(&run.trajectory)
+    analysis::frequency(&analysis::turning_points(&t, &x, &v))
 }
 
 /// Summary figures of a shake run: frequency, amplitude per cycle, halt, energy drift.

@@ -2,13 +2,15 @@
 
 use super::{CliError, CommonArgs};
 use crate::analysis;
+use crate::engine;
 use crate::model::vibrate::{self, StrandWeb, Web};
 use crate::scene::{self, Overrides, VibrateScene};
 use crate::trajectory::{Trajectory, VibrateSample};
 use clap::Parser;
 
 /// Vibrate in the plane of the web on N radial strands that pull only when stretched
-/// (eq. 15), or on the continuum web of infinitely many strands (--strings inf, eq. 23).
+/// (eq. 15), or on the continuum web of infinitely many strands (--strings inf, eq. 23;
+/// ODE-only: it has no strands for the engine, so --solver engine with it is refused).
 /// Without --scene, runs Figure 5a: three strings (eq. 35), eq. (36)'s parameters, initial
 /// condition (0.02, 0, 0.05, 0), 3 s.
 #[derive(Debug, Parser)]
@@ -72,19 +74,92 @@ pub fn scene(args: &VibrateArgs) -> Result<VibrateScene, CliError> {
     )?)
 }
 
-/// Run the `vibrate` command.
+/// Run the `vibrate` command: the ODE, the engine or both, then summary and CSV. The
+/// continuum web is ODE-only: `--solver engine` with it is bad input, and `both` runs the
+/// ODE alone with a note.
 pub fn run(args: VibrateArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
+    let strands = match &scene.web {
+        Web::Strands(w) => Some(w),
+        Web::Continuum(_) => None,
+    };
+    if strands.is_none() && args.common.solver == super::SolverChoice::Engine {
+        return Err(CliError::BadInput(
+            "--solver engine: the continuum web (--strings inf, eq. 23) is a closed-form force with no strands to simulate; it is ODE-only (use --solver ode, or a finite --strings N)".into(),
+        ));
+    }
     args.common.check_outputs()?;
-    let trajectory = vibrate::solve(
-        &scene.web,
-        &scene.initial,
-        scene.run.t_end,
-        &scene.run.ode(),
-    );
-    print_summary(&scene, &trajectory);
-    super::write_csv(&args.common, &trajectory)?;
-    super::failure(&trajectory)
+    let ode = args.common.runs_ode().then(|| {
+        vibrate::solve(
+            &scene.web,
+            &scene.initial,
+            scene.run.t_end,
+            &scene.run.ode(),
+        )
+    });
+    let engine = match strands {
+        Some(web) if args.common.runs_engine() => {
+            let settings = super::engine_settings(&scene.run, engine::defaults::VIBRATE_DT);
+            let e = engine::vibrate::run(
+                web,
+                &scene.initial,
+                scene.run.t_end,
+                scene.run.sample_dt,
+                &settings,
+            );
+            println!(
+                "[engine: rapier, {} steps of {:.3e} s]",
+                e.stats.steps, e.stats.dt
+            );
+            Some(e.trajectory)
+        }
+        None if args.common.runs_engine() => {
+            println!("[engine: skipped — the continuum web is ODE-only]");
+            None
+        }
+        _ => None,
+    };
+    for t in [&ode, &engine].into_iter().flatten() {
+        println!("[{}]", t.solver);
+        print_summary(&scene, t);
+    }
+    if let (Some(o), Some(e)) = (&ode, &engine) {
+        super::print_agreement(
+            o,
+            e,
+            [frequency(o), frequency(e)],
+            [energy_drift(&scene, o), energy_drift(&scene, e)],
+            "(energy, relative)",
+        );
+    }
+    for t in [&ode, &engine].into_iter().flatten() {
+        super::write_csv(&args.common, t)?;
+    }
+    for t in [&ode, &engine].into_iter().flatten() {
+        super::failure(t)?;
+    }
+    Ok(())
+}
+
+/// Frequency of y between its maxima, Hz.
+fn frequency(trajectory: &Trajectory<VibrateSample>) -> Option<f64> {
+    let col = |name: &str| trajectory.column(name).unwrap_or_default();
+    analysis::frequency(&analysis::turning_points(
+        &trajectory.times(),
+        &col("y"),
+        &col("vy"),
+    ))
+}
+
+/// Largest relative change of the energy along a run.
+fn energy_drift(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> f64 {
+    let energy: Vec<f64> = trajectory
+        .samples
+        .iter()
+        .map(|s| scene.web.energy(s.x, s.y, s.vx, s.vy))
+        .collect();
+    let e0 = energy.first().copied().unwrap_or(0.0);
+    analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE)
 }
 
 /// Summary figures of a vibrate run: frequency, orbit class, taut strands, energy drift.

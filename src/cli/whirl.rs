@@ -2,6 +2,7 @@
 
 use super::{CliError, CommonArgs};
 use crate::analysis;
+use crate::engine;
 use crate::model::whirl::{self, Formulation};
 use crate::scene::{self, Overrides, WhirlScene};
 use crate::trajectory::{Trajectory, WhirlSample};
@@ -41,20 +42,100 @@ pub fn scene(args: &WhirlArgs) -> Result<WhirlScene, CliError> {
     Ok(scene::load_whirl(args.common.scene.as_deref(), &overrides)?)
 }
 
-/// Run the `whirl` command.
+/// Run the `whirl` command: the ODE, the engine or both, then summary and CSV.
 pub fn run(args: WhirlArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
     args.common.check_outputs()?;
-    let trajectory = whirl::solve(
-        &scene.params,
-        &scene.initial,
-        scene.run.t_end,
-        &scene.run.ode(),
-        Formulation::Cartesian,
-    );
-    print_summary(&scene, &trajectory);
-    super::write_csv(&args.common, &trajectory)?;
-    super::failure(&trajectory)
+    let ode = args.common.runs_ode().then(|| {
+        whirl::solve(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            &scene.run.ode(),
+            Formulation::Cartesian,
+        )
+    });
+    let engine = args.common.runs_engine().then(|| {
+        let settings = super::engine_settings(&scene.run, engine::defaults::WHIRL_DT);
+        engine::whirl::run(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            scene.run.sample_dt,
+            &settings,
+        )
+    });
+    if let Some(o) = &ode {
+        println!("[ode]");
+        print_summary(&scene, o);
+    }
+    if let Some(e) = &engine {
+        println!(
+            "[engine: rapier, {} steps of {:.3e} s]",
+            e.stats.steps, e.stats.dt
+        );
+        print_summary(&scene, &e.trajectory);
+        println!(
+            "  leg (spherical joint) drift:  {:.2e} m largest |length − ℓ|",
+            e.max_leg_error
+        );
+        println!(
+            "  web sensor contacts:          {}",
+            if e.contacts.is_empty() {
+                "none (never reaches z = 0)".to_string()
+            } else {
+                e.contacts.len().to_string()
+            }
+        );
+        for c in e.contacts.iter().take(10) {
+            println!(
+                "    touches at t = {:.4} s, (x, y) = ({:.4}, {:.4}) m, up to z = {:.2e} m, leaves {}",
+                c.start,
+                c.position[0],
+                c.position[1],
+                c.max_height,
+                c.end
+                    .map(|t| format!("at t = {t:.4} s"))
+                    .unwrap_or_else(|| "after the run".into())
+            );
+        }
+    }
+    if let (Some(o), Some(e)) = (&ode, &engine) {
+        super::print_agreement(
+            o,
+            &e.trajectory,
+            [frequency(o), frequency(&e.trajectory)],
+            [jacobi_drift(&scene, o), jacobi_drift(&scene, &e.trajectory)],
+            "J/kg (Jacobi integral)",
+        );
+    }
+    let trajectories = [ode.as_ref(), engine.as_ref().map(|e| &e.trajectory)];
+    for t in trajectories.into_iter().flatten() {
+        super::write_csv(&args.common, t)?;
+    }
+    for t in trajectories.into_iter().flatten() {
+        super::failure(t)?;
+    }
+    Ok(())
+}
+
+/// Frequency of θ between its maxima, Hz.
+fn frequency(trajectory: &Trajectory<WhirlSample>) -> Option<f64> {
+    let t = trajectory.times();
+    let theta: Vec<f64> = trajectory.samples.iter().map(|s| s.theta).collect();
+    let rate: Vec<f64> = trajectory.samples.iter().map(|s| s.theta_dot).collect();
+    analysis::frequency(&analysis::turning_points(&t, &theta, &rate))
+}
+
+/// Largest change of the Jacobi integral along a run, J/kg.
+fn jacobi_drift(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> f64 {
+    let p = &scene.params;
+    let values: Vec<f64> = trajectory
+        .samples
+        .iter()
+        .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
+        .collect();
+    analysis::drift(&values)
 }
 
 /// Summary figures of a whirl run: relative equilibria, height, web contacts, Jacobi drift.
