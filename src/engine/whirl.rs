@@ -82,13 +82,20 @@ pub fn run(
     let c0 = params.position(0.0, initial.theta, initial.zeta);
     let v_rel = relative_velocity(params, initial);
     let v_pivot = pivot_velocity(params, 0.0);
+    let (v_rel0, v_pivot0) = (v_rel, v_pivot);
     let r0 = vector(c0) - Vector::new(pivot0[0], pivot0[1], 0.0);
     // Body frame: local +z points along the leg, from the body up to the pivot.
     let up = -r0 / r0.length();
     let rotation = Rotation::from_rotation_arc(Vector::Z, up);
-    // No leapfrog half-kick here (unlike the strand scenes): with the joint in the loop it
-    // made the error larger, not smaller (measured; docs/validation.md).
-    let v_rel = Vector::new(v_rel.x, v_rel.y, v_rel.z);
+    // Leapfrog start: rapier's step kicks, then drifts, so it is the second-order
+    // Störmer–Verlet method (SHAKE, with the joint) when the velocity it stores between
+    // steps is the half-step one. The body starts with v(−dt/2) = v(0) − (dt/2) a(0): the
+    // pivot's part a_P = −ω²P and the part relative to the pivot, gravity plus the leg's
+    // pull. Without it the error is O(dt) (docs/validation.md).
+    let half = if settings.half_kick { 0.5 * dt } else { 0.0 };
+    let (a_pivot, a_rel) = initial_accelerations(params, r0, v_rel_na(v_rel));
+    let v_rel = v_rel_na(v_rel) - a_rel * half;
+    let v_pivot = Vector::new(v_pivot[0], v_pivot[1], 0.0) - a_pivot * half;
     let up_rate = -v_rel / l;
     let spin = up.cross(up_rate);
     let inertia = POINT_INERTIA_RATIO * BODY_MASS * l * l;
@@ -96,7 +103,7 @@ pub fn run(
         RigidBodyBuilder::dynamic()
             .translation(vector(c0))
             .rotation(rotation.to_scaled_axis())
-            .linvel(Vector::new(v_pivot[0], v_pivot[1], 0.0) + v_rel)
+            .linvel(v_pivot + v_rel)
             .angvel(spin)
             .additional_mass_properties(MassProperties::new(
                 Vector::ZERO,
@@ -153,15 +160,20 @@ pub fn run(
         let b = &w.bodies[body];
         (b.translation(), b.linvel(), w.bodies[pivot].translation())
     };
-    let (c, v, p) = state(&world);
-    samples.push(sample(0.0, c, v, p));
+    let (c, _, p) = state(&world);
+    let v0 = Vector::new(v_pivot0[0], v_pivot0[1], 0.0) + v_rel_na(v_rel0);
+    samples.push(sample(0.0, c, v0, p));
     let mut previous_z = c.z;
+    // The velocity rapier stores is the half-step one; the velocity at a sample is
+    // v(t) ≈ v(t − dt/2) + ½[v(t − dt/2) − v(t − 3dt/2)] (second order, like the positions).
+    let mut stored_before = world.bodies[body].linvel();
     'run: for k in 1..count {
         for _ in 0..per_sample {
             steps += 1;
             let t_next = steps as f64 * dt;
             let next = params.pivot(t_next);
             world.bodies[pivot].set_next_kinematic_translation(Vector::new(next[0], next[1], 0.0));
+            stored_before = world.bodies[body].linvel();
             world.step();
             let (c, _, p) = state(&world);
             if !c.is_finite() {
@@ -198,6 +210,11 @@ pub fn run(
             previous_z = c.z;
         }
         let (c, v, p) = state(&world);
+        let v = if settings.half_kick {
+            v + (v - stored_before) * 0.5
+        } else {
+            v
+        };
         samples.push(sample(k as f64 * sample_dt, c, v, p));
     }
     WhirlEngineRun {
@@ -211,6 +228,23 @@ pub fn run(
         max_leg_error,
         stats: EngineStats { steps, dt },
     }
+}
+
+/// Accelerations at t = 0, m/s²: the pivot's, a_P = −ω²P, and the body's relative to the
+/// pivot: gravity and the inertial force −a_P, plus the leg's pull λr that keeps |r| = ℓ
+/// (from d²|r|²/dt² = 0: λ = −(|ṙ|² + r·(−gẑ − a_P))/|r|²).
+fn initial_accelerations(params: &WhirlParams, r: Vector, v: Vector) -> (Vector, Vector) {
+    let p = params.pivot(0.0);
+    let w2 = params.omega * params.omega;
+    let a_pivot = Vector::new(-w2 * p[0], -w2 * p[1], 0.0);
+    let applied = Vector::new(0.0, 0.0, -params.gravity) - a_pivot;
+    let lambda = -(v.length_squared() + r.dot(applied)) / r.length_squared();
+    (a_pivot, applied + r * lambda)
+}
+
+/// nalgebra → glam at the engine edge.
+fn v_rel_na(v: nalgebra::Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
 }
 
 /// Pivot velocity (−bω sin ωt, bω cos ωt), m/s.
