@@ -40,9 +40,9 @@ fn order(errors: &[f64], i: usize) -> String {
 fn shake_tables() {
     println!("### Shake, Figure 2 (pump from 1 mm, 0.5 s; damp from 90 mm, 1 s)\n");
     println!(
-        "| dt (s) | pump: max position error (m) | order | pump: 4th maximum error (m) | damp: max position error (m) | order | damp: halt time error (s) | damp: halt position error (m) |"
+        "| dt (s) | pump: max position error (m) | order | pump: 4th maximum error (m) | pump: frequency error (Hz) | damp: max position error (m) | order | damp: halt time error (s) | damp: halt position error (m) |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let pump = ShakeParams::paper();
     let damp = ShakeParams {
         strategy: Strategy::Damp,
@@ -61,6 +61,11 @@ fn shake_tables() {
     let pump_ode = shake_model::solve(&pump, &pump_ic, 0.5, &reference());
     let damp_ode = shake_model::solve(&damp, &damp_ic, 1.0, &reference());
     let pump_maxima = maxima(&pump_ode.trajectory);
+    let frequency = |t: &Trajectory<ShakeSample>| {
+        let (time, x, v) = (t.times(), t.column("x").unwrap(), t.column("vx").unwrap());
+        analysis::frequency(&analysis::turning_points(&time, &x, &v)).unwrap()
+    };
+    let pump_frequency = frequency(&pump_ode.trajectory);
     let RunEnd::Halted {
         t: t_halt,
         position: x_halt,
@@ -80,11 +85,12 @@ fn shake_tables() {
             panic!("the engine's damped run did not halt")
         };
         println!(
-            "| {:.3e} | {:.2e} | {} | {:.2e} | {:.2e} | {} | {:.2e} | {:.2e} |",
+            "| {:.3e} | {:.2e} | {} | {:.2e} | {:.2e} | {:.2e} | {} | {:.2e} | {:.2e} |",
             settings.dt,
             pe[i],
             order(&pe, i),
             (m[3] - pump_maxima[3]).abs(),
+            (frequency(&p.trajectory) - pump_frequency).abs(),
             de[i],
             order(&de, i),
             (t - t_halt).abs(),
