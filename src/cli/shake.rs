@@ -61,19 +61,27 @@ pub fn run(args: ShakeArgs) -> Result<(), CliError> {
             scene.run.sample_dt,
             &settings,
         );
+        let stats = e.stats;
+        (
+            ShakeRun {
+                trajectory: e.trajectory,
+                switches: e.switches,
+            },
+            stats,
+        )
+    });
+    if let Some(o) = &ode {
+        println!("[ode]");
+        print_summary(&scene, o);
+    }
+    let engine = engine.map(|(run, stats)| {
         println!(
             "[engine: rapier, {} steps of {:.3e} s]",
-            e.stats.steps, e.stats.dt
+            stats.steps, stats.dt
         );
-        ShakeRun {
-            trajectory: e.trajectory,
-            switches: e.switches,
-        }
+        print_summary(&scene, &run);
+        run
     });
-    for run in [&ode, &engine].into_iter().flatten() {
-        println!("[{}]", run.trajectory.solver);
-        print_summary(&scene, run);
-    }
     if let (Some(o), Some(e)) = (&ode, &engine) {
         let p = &scene.params;
         super::print_agreement(

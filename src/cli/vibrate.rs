@@ -107,22 +107,25 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
                 scene.run.sample_dt,
                 &settings,
             );
-            println!(
-                "[engine: rapier, {} steps of {:.3e} s]",
-                e.stats.steps, e.stats.dt
-            );
-            Some(e.trajectory)
-        }
-        None if args.common.runs_engine() => {
-            println!("[engine: skipped — the continuum web is ODE-only]");
-            None
+            Some(e)
         }
         _ => None,
     };
-    for t in [&ode, &engine].into_iter().flatten() {
-        println!("[{}]", t.solver);
-        print_summary(&scene, t);
+    if let Some(o) = &ode {
+        println!("[ode]");
+        print_summary(&scene, o);
     }
+    if strands.is_none() && args.common.runs_engine() {
+        println!("[engine: skipped — the continuum web is ODE-only]");
+    }
+    let engine = engine.map(|e| {
+        println!(
+            "[engine: rapier, {} steps of {:.3e} s]",
+            e.stats.steps, e.stats.dt
+        );
+        print_summary(&scene, &e.trajectory);
+        e.trajectory
+    });
     if let (Some(o), Some(e)) = (&ode, &engine) {
         super::print_agreement(
             o,
