@@ -231,8 +231,74 @@ fn vibrate_tables() {
     println!();
 }
 
+/// The same errors without the leapfrog start (`EngineSettings::with_half_kick(false)`):
+/// rapier's plain kick-drift step from v(0), first order.
+fn ablation_table() {
+    println!("### Without the leapfrog half-kick (first order)\n");
+    println!(
+        "| dt (s) | shake pump: 4th maximum error (m) | whirl 4a, 20 s (m) | whirl 4b, 5 s (m) | vibrate 5a, 1 s (m) | vibrate 5b, 1 s (m) |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- |");
+    let pump = ShakeParams::paper();
+    let pump_ic = ShakeInitial {
+        x: 0.001,
+        vx: 0.0,
+        phi: 0.0,
+    };
+    let pump_ode = maxima(&shake_model::solve(&pump, &pump_ic, 0.5, &reference()).trajectory);
+    let whirls: Vec<_> = [(5.0, 20.0), (9.0, 5.0)]
+        .iter()
+        .map(|&(w, t)| {
+            let p = WhirlParams::paper(w);
+            let ic = WhirlInitial::figure_4ab();
+            (
+                p,
+                ic,
+                t,
+                whirl_model::solve(&p, &ic, t, &reference(), Formulation::Cartesian),
+            )
+        })
+        .collect();
+    let web = StrandWeb::paper();
+    let vibs: Vec<_> = [VibrateInitial::figure_5a(), VibrateInitial::figure_5b()]
+        .into_iter()
+        .map(|ic| {
+            (
+                ic,
+                vibrate_model::solve(&Web::Strands(web.clone()), &ic, 1.0, &reference()),
+            )
+        })
+        .collect();
+    for n in [1usize, 2, 4] {
+        let settings = EngineSettings::new(SAMPLE_DT / n as f64).with_half_kick(false);
+        let m = maxima(&shake::run(&pump, &pump_ic, 0.5, SAMPLE_DT, &settings).trajectory);
+        let mut row = format!(
+            "| {:.3e} | {:.2e} |",
+            settings.dt,
+            (m[3] - pump_ode[3]).abs()
+        );
+        for (p, ic, t, ode) in &whirls {
+            let e = whirl::run(p, ic, *t, SAMPLE_DT, &settings);
+            row += &format!(
+                " {:.2e} |",
+                analysis::agreement(ode, &e.trajectory).max_position_error
+            );
+        }
+        for (ic, ode) in &vibs {
+            let e = vibrate::run(&web, ic, 1.0, SAMPLE_DT, &settings);
+            row += &format!(
+                " {:.2e} |",
+                analysis::agreement(ode, &e.trajectory).max_position_error
+            );
+        }
+        println!("{row}");
+    }
+    println!();
+}
+
 fn main() {
     shake_tables();
     whirl_tables();
     vibrate_tables();
+    ablation_table();
 }
