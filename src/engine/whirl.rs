@@ -93,8 +93,8 @@ pub fn run(
     // pivot's part a_P = −ω²P and the part relative to the pivot, gravity plus the leg's
     // pull. Without it the error is O(dt) (docs/validation.md).
     let half = if settings.half_kick { 0.5 * dt } else { 0.0 };
-    let (a_pivot, a_rel) = initial_accelerations(params, r0, v_rel_na(v_rel));
-    let v_rel = v_rel_na(v_rel) - a_rel * half;
+    let (a_pivot, a_rel) = initial_accelerations(params, r0, from_na(v_rel));
+    let v_rel = from_na(v_rel) - a_rel * half;
     let v_pivot = Vector::new(v_pivot[0], v_pivot[1], 0.0) - a_pivot * half;
     let up_rate = -v_rel / l;
     let spin = up.cross(up_rate);
@@ -161,7 +161,7 @@ pub fn run(
         (b.translation(), b.linvel(), w.bodies[pivot].translation())
     };
     let (c, _, p) = state(&world);
-    let v0 = Vector::new(v_pivot0[0], v_pivot0[1], 0.0) + v_rel_na(v_rel0);
+    let v0 = Vector::new(v_pivot0[0], v_pivot0[1], 0.0) + from_na(v_rel0);
     samples.push(sample(0.0, c, v0, p));
     let mut previous_z = c.z;
     // The velocity rapier stores is the half-step one; the velocity at a sample is
@@ -243,7 +243,7 @@ fn initial_accelerations(params: &WhirlParams, r: Vector, v: Vector) -> (Vector,
 }
 
 /// nalgebra → glam at the engine edge.
-fn v_rel_na(v: nalgebra::Vector3<f64>) -> Vector {
+fn from_na(v: nalgebra::Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
