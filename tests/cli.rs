@@ -21,30 +21,36 @@ fn header(motion: Motion) -> &'static str {
     }
 }
 
+/// Check one CSV against the contract: header, row count, rows at k·sample_dt, finite.
+fn check_contract_csv(csv: &Path, motion: Motion, t_end: f64) {
+    let text = std::fs::read_to_string(csv)
+        .unwrap_or_else(|_| panic!("{} was not written", csv.display()));
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header(motion)), "{}", csv.display());
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(
+        rows.len(),
+        (t_end / 0.001).round() as usize + 1,
+        "{}",
+        csv.display()
+    );
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row.len(), header(motion).split(',').count());
+        assert!(
+            (row[0] - k as f64 * 0.001).abs() < 1e-9,
+            "{}: row {k} at t = {}",
+            csv.display(),
+            row[0]
+        );
+        assert!(row.iter().all(|v| v.is_finite()));
+    }
+}
+
 #[test]
 fn every_shipped_scene_runs_and_writes_the_contract_csv() {
     for (path, motion) in scene::shipped_scenes() {
-        let dir = tempfile::tempdir().unwrap();
-        let csv = dir.path().join("run.csv");
-        let out = Command::new(exe(motion))
-            .arg("--scene")
-            .arg(&path)
-            .arg("--csv")
-            .arg(&csv)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}: {}",
-            path.display(),
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let text = std::fs::read_to_string(&csv).unwrap();
-        let mut lines = text.lines();
-        assert_eq!(lines.next(), Some(header(motion)), "{}", path.display());
-        let rows: Vec<Vec<f64>> = lines
-            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-            .collect();
         let t_end = match motion {
             Motion::Shake => {
                 scene::load_shake(Some(&path), &Overrides::default())
@@ -65,21 +71,43 @@ fn every_shipped_scene_runs_and_writes_the_contract_csv() {
                     .t_end
             }
         };
-        assert_eq!(
-            rows.len(),
-            (t_end / 0.001).round() as usize + 1,
-            "{}",
-            path.display()
+        let dir = tempfile::tempdir().unwrap();
+        // One solver: FILE itself.
+        let csv = dir.path().join("run.csv");
+        let out = Command::new(exe(motion))
+            .arg("--scene")
+            .arg(&path)
+            .args(["--solver", "ode"])
+            .arg("--csv")
+            .arg(&csv)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
         );
-        for (k, row) in rows.iter().enumerate() {
-            assert_eq!(row.len(), header(motion).split(',').count());
-            assert!(
-                (row[0] - k as f64 * 0.001).abs() < 1e-9,
-                "{}: row {k} at t = {}",
-                path.display(),
-                row[0]
-            );
-            assert!(row.iter().all(|v| v.is_finite()));
+        check_contract_csv(&csv, motion, t_end);
+        // Both solvers (the default): <stem>-ode.csv and <stem>-engine.csv; the continuum
+        // web is ODE-only.
+        let csv = dir.path().join("both.csv");
+        let out = Command::new(exe(motion))
+            .arg("--scene")
+            .arg(&path)
+            .arg("--csv")
+            .arg(&csv)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        check_contract_csv(&dir.path().join("both-ode.csv"), motion, t_end);
+        if path.file_name().is_some_and(|n| n != "continuum.toml") {
+            check_contract_csv(&dir.path().join("both-engine.csv"), motion, t_end);
         }
     }
 }

@@ -2,8 +2,10 @@
 
 use super::{CliError, CommonArgs};
 use crate::analysis;
+use crate::engine;
 use crate::model::shake::{self, ShakeRun};
 use crate::scene::{self, Overrides, ShakeScene};
+use crate::trajectory::{RunEnd, ShakeSample, Trajectory};
 use clap::Parser;
 use std::fmt::Write;
 
@@ -39,19 +41,99 @@ pub fn scene(args: &ShakeArgs) -> Result<ShakeScene, CliError> {
     Ok(scene::load_shake(args.common.scene.as_deref(), &overrides)?)
 }
 
-/// Run the `shake` command.
+/// Run the `shake` command: the ODE, the engine or both, then summary and CSV.
 pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
     args.common.check_outputs()?;
-    let run = shake::solve(
-        &scene.params,
-        &scene.initial,
-        scene.run.t_end,
-        &scene.run.ode(),
+    let ode = args.common.runs_ode().then(|| {
+        shake::solve(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            &scene.run.ode(),
+        )
+    });
+    let engine = args.common.runs_engine().then(|| {
+        let settings = super::engine_settings(&scene.run, engine::defaults::SHAKE_DT);
+        let e = engine::shake::run(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            scene.run.sample_dt,
+            &settings,
+        );
+        let stats = e.stats;
+        (
+            ShakeRun {
+                trajectory: e.trajectory,
+                switches: e.switches,
+            },
+            stats,
+        )
+    });
+    if let Some(o) = &ode {
+        super::say(&(format!("[ode]") + "\n"));
+        super::say(&summary(&scene, o));
+    }
+    let engine = engine.map(|(run, stats)| {
+        super::say(
+            &(format!(
+                "[engine: rapier, {} steps of {:.3e} s]",
+                stats.steps, stats.dt
+            ) + "\n"),
+        );
+        super::say(&summary(&scene, &run));
+        run
+    });
+    if let (Some(o), Some(e)) = (&ode, &engine) {
+        let p = &scene.params;
+        super::say(&super::agreement_summary(
+            &o.trajectory,
+            &e.trajectory,
+            [frequency(&o.trajectory), frequency(&e.trajectory)],
+            [
+                shake::energy_drift_within_swings(p, &o.trajectory),
+                shake::energy_drift_within_swings(p, &e.trajectory),
+            ],
+            "(energy (10) within swings, relative)",
+        ));
+        if let (
+            RunEnd::Halted {
+                t: to,
+                position: xo,
+            },
+            RunEnd::Halted {
+                t: te,
+                position: xe,
+            },
+        ) = (&o.trajectory.end, &e.trajectory.end)
+        {
+            super::say(
+                &(format!(
+                    "  halt:                         time error {:.2e} s, position error {:.2e} m",
+                    te - to,
+                    xe - xo
+                ) + "\n"),
+            );
+        }
+    }
+    for run in [&ode, &engine].into_iter().flatten() {
+        super::write_csv(&args.common, &run.trajectory)?;
+    }
+    for run in [&ode, &engine].into_iter().flatten() {
+        super::failure(&run.trajectory)?;
+    }
+    Ok(())
+}
+
+/// Frequency between the maxima of x, Hz.
+fn frequency(trajectory: &Trajectory<ShakeSample>) -> Option<f64> {
+    let (t, x, v) = (
+        trajectory.times(),
+        trajectory.column("x").unwrap_or_default(),
+        trajectory.column("vx").unwrap_or_default(),
     );
-    super::say(&summary(&scene, &run));
-    super::write_csv(&args.common, &run.trajectory)?;
-    super::failure(&run.trajectory)
+    analysis::frequency(&analysis::turning_points(&t, &x, &v))
 }
 
 /// Summary figures of a shake run: frequency, amplitude per cycle, halt, energy drift.
