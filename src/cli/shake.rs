@@ -72,7 +72,7 @@ pub fn run(args: ShakeArgs) -> Result<(), CliError> {
         )
     });
     if let Some(o) = &ode {
-        super::say(&(format!("[ode]") + "\n"));
+        super::say("[ode]\n");
         super::say(&summary(&scene, o));
     }
     let engine = engine.map(|(run, stats)| {

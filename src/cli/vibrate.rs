@@ -113,11 +113,11 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
         _ => None,
     };
     if let Some(o) = &ode {
-        super::say(&(format!("[ode]") + "\n"));
+        super::say("[ode]\n");
         super::say(&summary(&scene, o));
     }
     if strands.is_none() && args.common.runs_engine() {
-        super::say(&(format!("[engine: skipped — the continuum web is ODE-only]") + "\n"));
+        super::say("[engine: skipped — the continuum web is ODE-only]\n");
     }
     let engine = engine.map(|e| {
         super::say(

@@ -67,7 +67,7 @@ pub fn run(args: WhirlArgs) -> Result<(), CliError> {
         )
     });
     if let Some(o) = &ode {
-        super::say(&(format!("[ode]") + "\n"));
+        super::say("[ode]\n");
         super::say(&summary(&scene, o));
     }
     if let Some(e) = &engine {
