@@ -6,6 +6,7 @@ pub mod plot;
 pub mod sweeps;
 
 use crate::analysis;
+use crate::engine::{self, EngineSettings};
 use crate::model::continuum::{ContinuumWeb, ForceEvaluation};
 use crate::model::shake::{self, ShakeRun};
 use crate::model::vibrate;
@@ -44,14 +45,28 @@ fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
 
-fn shake_runs(name: &str) -> Result<(ShakeScene, ShakeRun), String> {
+fn shake_runs(name: &str) -> Result<(ShakeScene, ShakeRun, Runs<ShakeSample>), String> {
     let s = scene::load_shake(
         Some(&scenes_dir().join(format!("{name}.toml"))),
         &Overrides::default(),
     )
     .map_err(|e| e.to_string())?;
     let run = shake::solve(&s.params, &s.initial, s.run.t_end, &s.run.ode());
-    Ok((s, run))
+    let settings = EngineSettings::new(s.run.engine_dt.unwrap_or(engine::defaults::SHAKE_DT));
+    let engine = engine::shake::run(
+        &s.params,
+        &s.initial,
+        s.run.t_end,
+        s.run.sample_dt,
+        &settings,
+    )
+    .trajectory;
+    let runs = Runs {
+        name: name.into(),
+        ode: run.trajectory.clone(),
+        engine: Some(engine),
+    };
+    Ok((s, run, runs))
 }
 
 fn whirl_runs(name: &str) -> Result<(WhirlScene, Runs<WhirlSample>), String> {
@@ -67,12 +82,21 @@ fn whirl_runs(name: &str) -> Result<(WhirlScene, Runs<WhirlSample>), String> {
         &s.run.ode(),
         Formulation::Cartesian,
     );
+    let settings = EngineSettings::new(s.run.engine_dt.unwrap_or(engine::defaults::WHIRL_DT));
+    let engine = engine::whirl::run(
+        &s.params,
+        &s.initial,
+        s.run.t_end,
+        s.run.sample_dt,
+        &settings,
+    )
+    .trajectory;
     Ok((
         s,
         Runs {
             name: name.into(),
             ode,
-            engine: None,
+            engine: Some(engine),
         },
     ))
 }
@@ -84,12 +108,24 @@ fn vibrate_runs(name: &str) -> Result<(VibrateScene, Runs<VibrateSample>), Strin
     )
     .map_err(|e| e.to_string())?;
     let ode = vibrate::solve(&s.web, &s.initial, s.run.t_end, &s.run.ode());
+    // The continuum web has no strands for the engine; it stays ODE-only.
+    let engine = match &s.web {
+        vibrate::Web::Strands(web) => {
+            let settings =
+                EngineSettings::new(s.run.engine_dt.unwrap_or(engine::defaults::VIBRATE_DT));
+            Some(
+                engine::vibrate::run(web, &s.initial, s.run.t_end, s.run.sample_dt, &settings)
+                    .trajectory,
+            )
+        }
+        vibrate::Web::Continuum(_) => None,
+    };
     Ok((
         s,
         Runs {
             name: name.into(),
             ode,
-            engine: None,
+            engine,
         },
     ))
 }
@@ -424,18 +460,8 @@ pub fn generate(options: &ReportOptions) -> Result<ReportSummary, String> {
     let mut files = Vec::new();
 
     // Figures.
-    let (_, pump_run) = shake_runs("fig2-pump")?;
-    let (_, damp_run) = shake_runs("fig2-damp")?;
-    let pump = Runs {
-        name: "fig2-pump".into(),
-        ode: pump_run.trajectory.clone(),
-        engine: None,
-    };
-    let damp = Runs {
-        name: "fig2-damp".into(),
-        ode: damp_run.trajectory.clone(),
-        engine: None,
-    };
+    let (pump_scene, pump_run, pump) = shake_runs("fig2-pump")?;
+    let (_, damp_run, damp) = shake_runs("fig2-damp")?;
     figure2(dir, &pump, &pump_run, &damp, &damp_run)?;
     let whirls: Vec<Runs<WhirlSample>> = ["fig4a", "fig4b", "fig4c"]
         .iter()
@@ -455,12 +481,20 @@ pub fn generate(options: &ReportOptions) -> Result<ReportSummary, String> {
         errors.extend(error_series(r, plot::PALETTE[2 + i]));
     }
     for (i, r) in vibrates.iter().enumerate() {
-        errors.extend(error_series(r, plot::PALETTE[(5 + i) % 6]));
+        errors.extend(error_series(r, plot::PALETTE[5 + i]));
     }
     let has_engine = error_figure(dir, errors)?;
 
-    // Claims.
-    let claims = claims::claims();
+    // Claims, with the engine's value where it runs the case.
+    let mut claims = claims::claims();
+    claims::add_engine_values(
+        &mut claims,
+        &pump_scene.params,
+        &pump,
+        &damp,
+        &whirls,
+        &vibrates,
+    );
 
     // Sweeps.
     let sizes = &options.sizes;
@@ -864,13 +898,10 @@ fn readme(
     if has_engine {
         let _ = writeln!(
             s,
-            "### Engine against ODE\n\n![engine error](engine-error.png)\n"
+            "### Engine against ODE\n\n![engine error](engine-error.png)\n\nThe rapier engine (dt = 0.25 ms, the default from the convergence study in docs/validation.md) against the ODE on the same 1 ms samples: the distance between the two bodies at each time. The engine is second order in its step; Figure 4c, the least regular run, separates most.\n"
         );
     } else {
-        let _ = writeln!(
-            s,
-            "The engine's overlays and error panels appear here once the rapier engine runs these scenes.\n"
-        );
+        let _ = writeln!(s, "(No engine runs: nothing to compare.)\n");
     }
     let _ = writeln!(
         s,

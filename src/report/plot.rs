@@ -81,14 +81,28 @@ pub const ENGINE: RGBColor = RGBColor(214, 39, 40);
 /// References and formulas.
 pub const REFERENCE: RGBColor = RGBColor(90, 90, 90);
 /// Further series.
-pub const PALETTE: [RGBColor; 6] = [
+pub const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
 ];
+
+/// Tick labels: plain numbers, or powers of ten on a logarithmic axis.
+fn tick(value: f64, log: bool) -> String {
+    if log {
+        format!("{value:.0e}")
+    } else if value != 0.0 && (value.abs() >= 1e4 || value.abs() < 1e-3) {
+        format!("{value:.1e}")
+    } else {
+        let text = format!("{value:.3}");
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
 
 fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
@@ -150,6 +164,8 @@ where
             chart
                 .configure_mesh()
                 .x_desc(panel.x_label.as_str())
+                .x_label_formatter(&|v| tick(*v, false))
+                .y_label_formatter(&|v| tick(*v, panel.log_y))
                 .y_desc(panel.y_label.as_str())
                 .label_style(("sans-serif", 13))
                 .light_line_style(RGBColor(235, 235, 235))
