@@ -71,6 +71,7 @@ pub fn run(args: ShakeArgs) -> Result<(), CliError> {
             stats,
         )
     });
+    super::say(&model_summary(&scene));
     if let Some(o) = &ode {
         super::say("[ode]\n");
         super::say(&summary(&scene, o));
@@ -136,11 +137,11 @@ fn frequency(trajectory: &Trajectory<ShakeSample>) -> Option<f64> {
     analysis::frequency(&analysis::turning_points(&t, &x, &v))
 }
 
-/// Summary figures of a shake run: frequency, amplitude per cycle, halt, energy drift.
-pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
+/// The model's own figures for a scene, printed once: the exact small-amplitude frequency
+/// beside eq. (24), and the amplitude change per cycle of eq. (29).
+pub fn model_summary(scene: &ShakeScene) -> String {
     let mut out = String::new();
     let p = &scene.params;
-    let traj = &run.trajectory;
     let _ = writeln!(
         out,
         "shake {} ({} strategy, φ₊ = {:.1}°, φ₋ = {:.1}°, x0 = {} m, {} s)",
@@ -151,6 +152,21 @@ pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
         scene.initial.x,
         scene.run.t_end
     );
+    let _ = writeln!(
+        out,
+        "  small-amplitude frequency:     {:.4} Hz at φ₋, {:.4} Hz at φ₊ (eq. 24 with h → 0: {:.4} Hz)",
+        p.small_amplitude_frequency(p.phi_minus),
+        p.small_amplitude_frequency(p.phi_plus),
+        p.paper_frequency()
+    );
+    out
+}
+
+/// Summary figures of a shake run: frequency, amplitude per cycle, halt, energy drift.
+pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
+    let mut out = String::new();
+    let p = &scene.params;
+    let traj = &run.trajectory;
     let (t, x, v) = (
         traj.times(),
         traj.column("x").unwrap_or_default(),
@@ -168,13 +184,6 @@ pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
             );
         }
     }
-    let _ = writeln!(
-        out,
-        "  small-amplitude frequency:     {:.4} Hz at φ₋, {:.4} Hz at φ₊ (eq. 24 with h → 0: {:.4} Hz)",
-        p.small_amplitude_frequency(p.phi_minus),
-        p.small_amplitude_frequency(p.phi_plus),
-        p.paper_frequency()
-    );
     let gains = analysis::amplitude_per_cycle(&points);
     if !gains.is_empty() {
         let mut list: Vec<String> = gains.iter().map(|g| format!("{:+.3}", g * 1e3)).collect();

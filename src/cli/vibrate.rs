@@ -112,6 +112,7 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
         }
         _ => None,
     };
+    super::say(&model_summary(&scene));
     if let Some(o) = &ode {
         super::say("[ode]\n");
         super::say(&summary(&scene, o));
@@ -168,8 +169,9 @@ fn energy_drift(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) ->
     analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE)
 }
 
-/// Summary figures of a vibrate run: frequency, orbit class, taut strands, energy drift.
-pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> String {
+/// The model's own figures for a scene, printed once: the small-oscillation frequency of
+/// eq. (16), or the continuum web's of eqs. (37)–(38).
+pub fn model_summary(scene: &VibrateScene) -> String {
     let mut out = String::new();
     let web = &scene.web;
     let description = match web {
@@ -186,20 +188,6 @@ pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> 
         scene.initial.vy,
         scene.run.t_end
     );
-    let col = |name: &str| trajectory.column(name).unwrap_or_default();
-    let (t, x, y, vx, vy, taut) = (
-        trajectory.times(),
-        col("x"),
-        col("y"),
-        col("vx"),
-        col("vy"),
-        col("taut"),
-    );
-    for (name, q, v) in [("x", &x, &vx), ("y", &y, &vy)] {
-        if let Some(f) = analysis::frequency(&analysis::turning_points(&t, q, v)) {
-            let _ = writeln!(out, "  frequency in {name}:              {f:.4} Hz");
-        }
-    }
     match web {
         Web::Strands(w) if is_regular(w) && w.strand_count() >= 3 => {
             let a = w.anchors[0][0].hypot(w.anchors[0][1]) - w.natural_length;
@@ -225,6 +213,27 @@ pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> 
         }
         _ => {}
     }
+    out
+}
+
+/// Summary figures of a vibrate run: frequency, orbit class, taut strands, energy drift.
+pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> String {
+    let mut out = String::new();
+    let web = &scene.web;
+    let col = |name: &str| trajectory.column(name).unwrap_or_default();
+    let (t, x, y, vx, vy, taut) = (
+        trajectory.times(),
+        col("x"),
+        col("y"),
+        col("vx"),
+        col("vy"),
+        col("taut"),
+    );
+    for (name, q, v) in [("x", &x, &vx), ("y", &y, &vy)] {
+        if let Some(f) = analysis::frequency(&analysis::turning_points(&t, q, v)) {
+            let _ = writeln!(out, "  frequency in {name}:              {f:.4} Hz");
+        }
+    }
     let (class, reversals) = analysis::orbit_class(&x, &y, &vx, &vy);
     let _ = writeln!(
         out,
@@ -236,15 +245,14 @@ pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> 
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    let _ = writeln!(
-        out,
-        "  taut {}:            between {lo:.4} and {hi:.4}",
-        if matches!(web, Web::Continuum(_)) {
-            "fraction"
-        } else {
-            "strands "
-        }
-    );
+    let _ = if matches!(web, Web::Continuum(_)) {
+        writeln!(
+            out,
+            "  taut fraction of the hoop:    between {lo:.4} and {hi:.4}"
+        )
+    } else {
+        writeln!(out, "  taut strands:                 between {lo} and {hi}")
+    };
     let energy: Vec<f64> = (0..x.len())
         .map(|i| web.energy(x[i], y[i], vx[i], vy[i]))
         .collect();
@@ -257,6 +265,7 @@ pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> 
     out
 }
 
+/// True when `web` is the regular N-gon of equal strands that eq. (16) describes.
 fn is_regular(web: &StrandWeb) -> bool {
     let n = web.strand_count();
     let regular = StrandWeb::regular(

@@ -66,6 +66,7 @@ pub fn run(args: WhirlArgs) -> Result<(), CliError> {
             &settings,
         )
     });
+    super::say(&model_summary(&scene));
     if let Some(o) = &ode {
         super::say("[ode]\n");
         super::say(&summary(&scene, o));
@@ -147,8 +148,9 @@ fn jacobi_drift(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> f64
     analysis::drift(&values)
 }
 
-/// Summary figures of a whirl run: relative equilibria, height, web contacts, Jacobi drift.
-pub fn summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> String {
+/// The model's own figures for a scene, printed once: the relative equilibria θ± with their
+/// stability and the fold of eq. (33).
+pub fn model_summary(scene: &WhirlScene) -> String {
     let mut out = String::new();
     let p = &scene.params;
     let _ = writeln!(
@@ -176,6 +178,13 @@ pub fn summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> Stri
         p.fold_omega_formula(),
         !p.fold_pair().is_empty()
     );
+    out
+}
+
+/// Summary figures of one whirl trajectory: θ range, height (web contacts), Jacobi drift.
+pub fn summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> String {
+    let mut out = String::new();
+    let p = &scene.params;
     let samples = &trajectory.samples;
     let theta: Vec<f64> = samples.iter().map(|s| s.theta).collect();
     let (lo, hi) = theta
