@@ -133,3 +133,43 @@ fn damping_engine_halts_where_and_when_the_ode_does_and_holds_still() {
         a.max_position_error
     );
 }
+
+#[test]
+fn web_damping_is_applied_by_the_engine_and_converges_at_second_order() {
+    // Figure 2's pump with a viscous web, c = 1e-3 N·s/m (damping ratio ≈ 0.05), for 3 s.
+    let mut scene = load("fig2-pump.toml");
+    scene.params.damping = 1e-3;
+    scene.run.t_end = 3.0;
+    let ode = reference(&scene);
+    let error = |dt: f64| {
+        let e = shake::run(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            scene.run.sample_dt,
+            &EngineSettings::new(dt),
+        );
+        analysis::agreement(&ode.trajectory, &e.trajectory).max_position_error
+    };
+    let (coarse, fine) = (error(defaults::SHAKE_DT), error(defaults::SHAKE_DT / 2.0));
+    // Measured 9.6e-5 m at the default step and 2.4e-5 m at half of it (docs/validation.md).
+    assert!(coarse < 3e-4, "engine vs ODE with damping: {coarse} m");
+    assert!(
+        fine <= coarse / 2.0,
+        "halving the step: {coarse} → {fine} m"
+    );
+    // Damping takes effect: the pumped amplitude after 3 s is far below the undamped one.
+    let undamped = scene.initial.x + 24.0 * scene.params.amplitude_change_per_cycle();
+    let e = shake::run(
+        &scene.params,
+        &scene.initial,
+        scene.run.t_end,
+        scene.run.sample_dt,
+        &EngineSettings::new(defaults::SHAKE_DT),
+    );
+    let reach = e.trajectory.samples.iter().map(|s| s.x).fold(0.0, f64::max);
+    assert!(
+        reach < 0.5 * undamped,
+        "reached {reach} m with damping, {undamped} m without"
+    );
+}

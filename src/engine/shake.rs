@@ -13,7 +13,9 @@ use super::{EngineSettings, EngineStats, Vector, sample_count};
 use crate::model::shake::{ShakeInitial, ShakeParams, Switch};
 use crate::trajectory::{RunEnd, ShakeSample, Solver, Trajectory};
 use rapier3d_f64::parry::mass_properties::MassProperties;
-use rapier3d_f64::prelude::{ColliderBuilder, LockedAxes, RigidBodyBuilder};
+use rapier3d_f64::prelude::{
+    ColliderBuilder, LockedAxes, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+};
 
 /// Radius of the spider's collider, m (it touches nothing; it is there to be drawn).
 pub const BODY_RADIUS: f64 = 0.005;
@@ -105,7 +107,7 @@ pub fn run(
     let half = if settings.half_kick { 0.5 * dt } else { 0.0 };
     // Force along x on the body, N, as the strands last measured it.
     let force = |w: &rapier3d_f64::prelude::PhysicsWorld| w.bodies[body].user_force().x;
-    strands.apply(&mut world.bodies);
+    apply_forces(&mut world, &mut strands, body, [params.damping, half, m]);
     if direction.is_none() {
         halted = Some((0.0, initial.x));
         world.bodies[body].set_linvel(Vector::ZERO, true);
@@ -133,7 +135,7 @@ pub fn run(
             world.step();
             steps += 1;
             let t = steps as f64 * dt;
-            strands.apply(&mut world.bodies);
+            apply_forces(&mut world, &mut strands, body, [params.damping, half, m]);
             let b = &world.bodies[body];
             let x = b.translation().x;
             if !x.is_finite() {
@@ -189,7 +191,7 @@ pub fn run(
             let (x_new, v_new) = if next.is_some() {
                 // The new force at the turning point, from the strands moved there.
                 world.bodies[body].set_translation(Vector::new(x_turn, 0.0, 0.0), true);
-                strands.apply(&mut world.bodies);
+                apply_forces(&mut world, &mut strands, body, [params.damping, half, m]);
                 let a_new = force(&world) / m;
                 let dv = (a_new - a_old) * delay;
                 (x + 0.5 * dv * delay, v + dv)
@@ -197,7 +199,7 @@ pub fn run(
                 (x_turn, 0.0)
             };
             world.bodies[body].set_translation(Vector::new(x_new, 0.0, 0.0), true);
-            strands.apply(&mut world.bodies);
+            apply_forces(&mut world, &mut strands, body, [params.damping, half, m]);
             // Back to the leapfrog's stored half-step velocity (none while at rest).
             let stored = if next.is_some() {
                 v_new - half * force(&world) / m
@@ -237,4 +239,24 @@ pub fn run(
 /// The posture that balances the web with the body at rest at x: x = h sin φ (§3.1).
 fn rest_posture(params: &ShakeParams, x: f64) -> f64 {
     (x / params.leg_length).clamp(-1.0, 1.0).asin()
+}
+
+/// The forces on the body for the next step: the strands' pull, and the web's viscous
+/// damping −c ẋ (`ShakeParams::damping`, 0 in the paper) at the step's time. The stored
+/// velocity is the half-step one (leapfrog), so the velocity at the step's time is found from
+/// it with half a kick.
+fn apply_forces(
+    world: &mut PhysicsWorld,
+    strands: &mut StrandSet,
+    body: RigidBodyHandle,
+    [damping, half, mass]: [f64; 3],
+) {
+    strands.apply(&mut world.bodies);
+    if damping > 0.0 {
+        let b = &mut world.bodies[body];
+        // v(t) = v(t − dt/2) + (dt/2)(F − c v(t))/m, solved for v(t): implicit in the damping
+        // so the scheme stays second order (measured: explicit is first order).
+        let v = (b.linvel().x + half * b.user_force().x / mass) / (1.0 + half * damping / mass);
+        b.add_force(Vector::new(-damping * v, 0.0, 0.0), true);
+    }
 }
