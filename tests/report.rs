@@ -95,3 +95,26 @@ fn quick_report_is_complete_and_reproducible() {
         );
     }
 }
+
+#[test]
+fn report_refuses_to_replace_a_folder_that_is_not_a_report() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("notes.md"), "mine").unwrap();
+    let error = report::generate(&ReportOptions {
+        out_dir: dir.path().to_path_buf(),
+        sizes: SweepSizes::quick(),
+        quick: true,
+    });
+    assert!(error.is_err());
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("notes.md")).unwrap(),
+        "mine"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_report"))
+        .args(["--quick", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a webdyn report"));
+}

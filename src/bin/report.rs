@@ -52,6 +52,10 @@ fn main() -> ExitCode {
             None => {}
         }
     }
+    if let Err(message) = report::check_replaceable(&args.out) {
+        eprintln!("report: error: {message}");
+        return ExitCode::from(2);
+    }
     match report::generate(&ReportOptions {
         out_dir: args.out.clone(),
         sizes,
