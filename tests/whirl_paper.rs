@@ -18,7 +18,7 @@ fn tight() -> OdeSettings {
 fn theta_plus_is_a_stable_co_rotating_equilibrium_for_figure_4s_omegas() {
     for omega in [5.0, 9.0, 12.0] {
         let p = WhirlParams::paper(omega);
-        let theta = p.theta_plus();
+        let theta = p.theta_plus().expect("θ₊ exists for ω > 0");
         assert!(theta > 0.0 && theta < PI / 2.0);
         // The conical pendulum: g tan θ = ω² (b + ℓ sin θ).
         assert!(
@@ -55,7 +55,7 @@ fn theta_plus_is_a_stable_co_rotating_equilibrium_for_figure_4s_omegas() {
 fn theta_minus_is_an_unstable_equilibrium_above_the_pivot_plane() {
     for omega in [5.0, 9.0, 12.0] {
         let p = WhirlParams::paper(omega);
-        let theta = p.theta_minus();
+        let theta = p.theta_minus().expect("θ₋ exists for ω, b > 0");
         assert!(theta > PI / 2.0 && theta < PI);
         assert!(p.equilibrium_residual(theta, PI).abs() < 1e-9);
         assert!(
@@ -74,8 +74,8 @@ fn saddle_node_of_eq_33_is_where_the_numerics_put_it() {
             pivot_radius: ratio * 0.05,
             ..WhirlParams::paper(9.0)
         };
-        let formula = p.fold_omega_formula();
-        let numerical = p.fold_omega_numerical(1e-9);
+        let formula = p.fold_omega_formula().expect("b < ℓ");
+        let numerical = p.fold_omega_numerical(1e-9).expect("b < ℓ");
         assert!(
             (numerical / formula - 1.0).abs() < 1e-6,
             "b/ℓ = {ratio}: numerical {numerical}, eq. (33) {formula}"
@@ -95,7 +95,7 @@ fn saddle_node_of_eq_33_is_where_the_numerics_put_it() {
     }
     // The paper: for eq. (34) the fold lies above the resonance √(g/ℓ) ≈ 14, so ω < 13 avoids it.
     let p = WhirlParams::paper(9.0);
-    assert!(p.fold_omega_formula() > (p.gravity / p.leg_length).sqrt());
+    assert!(p.fold_omega_formula().unwrap() > (p.gravity / p.leg_length).sqrt());
     assert!(((p.gravity / p.leg_length).sqrt() - 14.0).abs() < 0.05);
 }
 
@@ -197,4 +197,27 @@ fn wrap_angle_maps_into_minus_pi_to_pi() {
                     < 1e-9
         );
     }
+}
+
+#[test]
+fn degenerate_whirls_have_no_spurious_equilibria() {
+    // ω = 0: a plain pendulum hanging at θ = 0, with no relative equilibrium inside (0, π/2).
+    let still = WhirlParams::paper(0.0);
+    assert_eq!(still.theta_plus(), None);
+    assert_eq!(still.theta_minus(), None);
+    // b ≥ ℓ: the ζ = π pair of eq. (33) never exists.
+    let wide = WhirlParams {
+        pivot_radius: 0.06,
+        ..WhirlParams::paper(9.0)
+    };
+    assert_eq!(wide.fold_omega_formula(), None);
+    assert!(
+        WhirlParams {
+            omega: 200.0,
+            ..wide
+        }
+        .fold_pair()
+        .is_empty()
+    );
+    assert!(wide.theta_plus().is_some() && wide.theta_minus().is_some());
 }

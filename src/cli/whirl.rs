@@ -158,26 +158,36 @@ pub fn model_summary(scene: &WhirlScene) -> String {
         "whirl {} (ω = {} rad/s, ℓ = {} m, b = {} m, g = {} m/s², {} s)",
         scene.name, p.omega, p.leg_length, p.pivot_radius, p.gravity, scene.run.t_end
     );
-    let theta_plus = p.theta_plus();
-    let theta_minus = p.theta_minus();
-    let _ = writeln!(
-        out,
-        "  θ₊ (ζ = 0):   {theta_plus:.6} rad, growth rate {:.2e} 1/s ({})",
-        p.growth_rate(theta_plus, 0.0),
-        stability(p.growth_rate(theta_plus, 0.0))
-    );
-    let _ = writeln!(
-        out,
-        "  θ₋ (ζ = π):   {theta_minus:.6} rad, growth rate {:.3} 1/s ({})",
-        p.growth_rate(theta_minus, std::f64::consts::PI),
-        stability(p.growth_rate(theta_minus, std::f64::consts::PI))
-    );
-    let _ = writeln!(
-        out,
-        "  fold of eq. (33): ω = {:.4} rad/s (formula), extra pair present now: {}",
-        p.fold_omega_formula(),
-        !p.fold_pair().is_empty()
-    );
+    for (label, zeta, root) in [
+        ("θ₊ (ζ = 0):", 0.0, p.theta_plus()),
+        ("θ₋ (ζ = π):", std::f64::consts::PI, p.theta_minus()),
+    ] {
+        let _ = match root {
+            Some(theta) => {
+                let rate = p.growth_rate(theta, zeta);
+                writeln!(
+                    out,
+                    "  {label}   {theta:.6} rad, growth rate {rate:.3e} 1/s ({})",
+                    stability(rate)
+                )
+            }
+            None => writeln!(
+                out,
+                "  {label}   none in its interval (ω = 0, or b = 0 for ζ = π)"
+            ),
+        };
+    }
+    let _ = match p.fold_omega_formula() {
+        Some(fold) => writeln!(
+            out,
+            "  fold of eq. (33): ω = {fold:.4} rad/s (formula), extra pair present now: {}",
+            !p.fold_pair().is_empty()
+        ),
+        None => writeln!(
+            out,
+            "  fold of eq. (33): none — with b ≥ ℓ the ζ = π pair never exists"
+        ),
+    };
     out
 }
 

@@ -99,7 +99,7 @@ impl WhirlParams {
             - g * l * theta.cos()
     }
 
-    /// Residual of eq. (31) at a relative equilibrium (θ̇ = ζ̇ = 0, ζ fixed), m/s²·m:
+    /// Residual of eq. (31) at a relative equilibrium (θ̇ = ζ̇ = 0, ζ fixed), m/s²:
     /// −ℓω² cos θ sin θ − bω² cos θ cos ζ + g sin θ.
     pub fn equilibrium_residual(&self, theta: f64, zeta: f64) -> f64 {
         let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
@@ -107,18 +107,20 @@ impl WhirlParams {
             + g * theta.sin()
     }
 
-    /// θ₊ ∈ (0, π/2): the co-rotating relative equilibrium with ζ = 0 (§3.2), rad.
-    pub fn theta_plus(&self) -> f64 {
-        bisect(
+    /// θ₊ ∈ (0, π/2): the co-rotating relative equilibrium with ζ = 0 (§3.2), rad; `None`
+    /// when there is none inside the interval (ω = 0: the body simply hangs at θ = 0).
+    pub fn theta_plus(&self) -> Option<f64> {
+        bracketed_root(
             |th| self.equilibrium_residual(th, 0.0),
             1e-12,
             PI / 2.0 - 1e-12,
         )
     }
 
-    /// θ₋ ∈ (π/2, π): the relative equilibrium with ζ = π above the pivot plane, rad.
-    pub fn theta_minus(&self) -> f64 {
-        bisect(
+    /// θ₋ ∈ (π/2, π): the relative equilibrium with ζ = π above the pivot plane, rad;
+    /// `None` when there is none (ω = 0 or b = 0: only θ = π).
+    pub fn theta_minus(&self) -> Option<f64> {
+        bracketed_root(
             |th| self.equilibrium_residual(th, PI),
             PI / 2.0 + 1e-12,
             PI - 1e-12,
@@ -136,26 +138,28 @@ impl WhirlParams {
         )
     }
 
-    /// Eq. (33): ω above which the pair exists (b < ℓ), rad/s:
-    /// √(g/ℓ) [1 − (b/ℓ)^{2/3}]^{−3/4}.
-    pub fn fold_omega_formula(&self) -> f64 {
+    /// Eq. (33): ω above which the pair exists, rad/s:
+    /// √(g/ℓ) [1 − (b/ℓ)^{2/3}]^{−3/4}; `None` for b ≥ ℓ, where the pair never exists.
+    pub fn fold_omega_formula(&self) -> Option<f64> {
         let ratio = self.pivot_radius / self.leg_length;
-        (self.gravity / self.leg_length).sqrt() * (1.0 - ratio.powf(2.0 / 3.0)).powf(-0.75)
+        (ratio < 1.0).then(|| {
+            (self.gravity / self.leg_length).sqrt() * (1.0 - ratio.powf(2.0 / 3.0)).powf(-0.75)
+        })
     }
 
     /// The fold located numerically: the smallest ω at which [`WhirlParams::fold_pair`] is
-    /// non-empty, found by bisection on ω to `tolerance` rad/s.
-    pub fn fold_omega_numerical(&self, tolerance: f64) -> f64 {
+    /// non-empty, found by bisection on ω to `tolerance` rad/s; `None` for b ≥ ℓ.
+    pub fn fold_omega_numerical(&self, tolerance: f64) -> Option<f64> {
         let has_pair = |w: f64| !WhirlParams { omega: w, ..*self }.fold_pair().is_empty();
         let (mut lo, mut hi) = (
             (self.gravity / self.leg_length).sqrt(),
-            2.0 * self.fold_omega_formula(),
+            2.0 * self.fold_omega_formula()?,
         );
         while hi - lo > tolerance {
             let mid = 0.5 * (lo + hi);
             if has_pair(mid) { hi = mid } else { lo = mid }
         }
-        0.5 * (lo + hi)
+        Some(0.5 * (lo + hi))
     }
 
     /// Jacobian of eqs. (31)–(32) in (θ, θ̇, ζ, ζ̇) at a relative equilibrium, by central
@@ -370,6 +374,11 @@ pub fn relative_velocity(params: &WhirlParams, initial: &WhirlInitial) -> Vector
         l * (ct * sa * initial.theta_dot + st * ca * azimuth_dot),
         l * st * initial.theta_dot,
     )
+}
+
+/// Root of `f` in [lo, hi] by bisection, if f changes sign there.
+fn bracketed_root(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> Option<f64> {
+    (f(lo).signum() != f(hi).signum()).then(|| bisect(&f, lo, hi))
 }
 
 /// Root of `f` in [lo, hi] by bisection (f(lo) and f(hi) of opposite signs).

@@ -203,7 +203,10 @@ pub fn claims() -> Vec<Claim> {
     ));
     for omega in [5.0, 9.0, 12.0] {
         let w = WhirlParams::paper(omega);
-        let (tp, tm) = (w.theta_plus(), w.theta_minus());
+        let (tp, tm) = (
+            w.theta_plus().unwrap_or(f64::NAN),
+            w.theta_minus().unwrap_or(f64::NAN),
+        );
         let ok =
             w.growth_rate(tp, 0.0).abs() < 1e-6 && w.growth_rate(tm, std::f64::consts::PI) > 1e-3;
         out.push(claim(
@@ -221,7 +224,10 @@ pub fn claims() -> Vec<Claim> {
         ));
     }
     let w = WhirlParams::paper(9.0);
-    let (formula, numerical) = (w.fold_omega_formula(), w.fold_omega_numerical(1e-9));
+    let (formula, numerical) = (
+        w.fold_omega_formula().unwrap_or(f64::NAN),
+        w.fold_omega_numerical(1e-9).unwrap_or(f64::NAN),
+    );
     out.push(claim(
         "§3.2 eq. (33)",
         "saddle-node of the ζ = π pair",
