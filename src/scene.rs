@@ -61,6 +61,9 @@ impl Motion {
     }
 }
 
+/// Largest number of samples a run may produce.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// Time span, sampling and accuracy of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings {
@@ -292,7 +295,10 @@ impl Checker<'_> {
         if !value.is_finite() || !allowed(value) {
             return Err(self.error(
                 key,
-                format!("{value} is not allowed; expected a finite number in {range}"),
+                format!(
+                    "{} is not allowed; expected a finite number in {range}",
+                    show(value)
+                ),
             ));
         }
         Ok(value)
@@ -343,6 +349,16 @@ impl Checker<'_> {
             ));
         }
         Ok(value)
+    }
+}
+
+/// A number as a person reads it in a message: plain, or in exponent form when very large
+/// or small.
+fn show(value: f64) -> String {
+    if value != 0.0 && value.is_finite() && (value.abs() >= 1e6 || value.abs() < 1e-4) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
     }
 }
 
@@ -419,12 +435,16 @@ fn run_settings(
 ) -> Result<RunSettings, SceneError> {
     let raw = raw.unwrap_or_default();
     let t_end = c.positive("run.t_end", raw.t_end, default_t_end)?;
+    // At most 10⁷ samples per run (memory: a whirl sample is 80 bytes, kept per solver).
+    let min_dt = t_end / MAX_SAMPLES as f64;
     let sample_dt = c.number(
         "run.sample_dt",
         raw.sample_dt,
         1e-3,
-        &format!("(0, t_end = {t_end}]"),
-        |v| v > 0.0 && v <= t_end,
+        &format!(
+            "[t_end/{MAX_SAMPLES} = {min_dt:e}, t_end = {t_end}] (at most {MAX_SAMPLES} samples)"
+        ),
+        |v| v > 0.0 && v <= t_end && v >= min_dt,
     )?;
     let rtol = c.number("run.rtol", raw.rtol, 1e-10, "[1e-14, 1e-2]", |v| {
         (1e-14..=1e-2).contains(&v)
@@ -432,14 +452,18 @@ fn run_settings(
     let atol = c.number("run.atol", raw.atol, 1e-12, "(0, 1e-2]", |v| {
         v > 0.0 && v <= 1e-2
     })?;
+    // At most 10⁵ engine steps per sample: a smaller step is a typo, not a study.
     let engine_dt = match c.overrides.get_number("run.engine_dt").or(raw.engine_dt) {
         None => None,
         Some(v) => Some(c.number(
             "run.engine_dt",
             Some(v),
             v,
-            &format!("(0, sample_dt = {sample_dt}]"),
-            |v| v > 0.0 && v <= sample_dt,
+            &format!(
+                "[sample_dt/1e5 = {:e}, sample_dt = {sample_dt}]",
+                sample_dt * 1e-5
+            ),
+            |v| v >= sample_dt * 1e-5 && v <= sample_dt,
         )?),
     };
     Ok(RunSettings {
@@ -561,9 +585,15 @@ pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlSce
             "[0, ∞)",
             |v| v >= 0.0,
         )?,
-        omega: c.number("whirl.omega", w.omega, paper.omega, "[0, ∞) rad/s", |v| {
-            v >= 0.0
-        })?,
+        // 1000 rad/s is far past anything a spider does (§3.2 stays below 13) and keeps a
+        // 20 s run within the solver's step budget.
+        omega: c.number(
+            "whirl.omega",
+            w.omega,
+            paper.omega,
+            "[0, 1000] rad/s",
+            |v| (0.0..=1000.0).contains(&v),
+        )?,
     };
     let f = WhirlInitial::figure_4ab();
     let ic = c.list(

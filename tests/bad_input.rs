@@ -244,5 +244,26 @@ fn loader_reports_origin_key_and_range() {
     let error = scene::load_whirl(None, &overrides).unwrap_err();
     assert_eq!(error.origin, "--omega");
     assert_eq!(error.key, "whirl.omega");
-    assert!(error.message.contains("[0, ∞)"), "{error}");
+    assert!(error.message.contains("[0, 1000]"), "{error}");
+}
+
+#[test]
+fn runs_too_large_to_hold_are_refused_before_they_start() {
+    // 10⁹ s at 1 ms would be 10¹² samples; a 1e-300 s step never ends.
+    refused(
+        "whirl",
+        &["--t-end", "1e9"],
+        &["run.sample_dt", "at most 10000000 samples"],
+    );
+    refused(
+        "shake",
+        &["--sample-dt", "1e-300"],
+        &["--sample-dt", "run.sample_dt"],
+    );
+    refused(
+        "whirl",
+        &["--dt", "1e-300"],
+        &["--dt", "run.engine_dt", "sample_dt/1e5"],
+    );
+    refused("whirl", &["--omega", "1e200"], &["--omega", "[0, 1000]"]);
 }
