@@ -352,6 +352,11 @@ impl Checker<'_> {
     }
 }
 
+/// `value` rounded to 9 decimals, for showing angles converted back to degrees.
+fn round9(value: f64) -> f64 {
+    (value * 1e9).round() / 1e9
+}
+
 /// A number as a person reads it in a message: plain, or in exponent form when very large
 /// or small.
 fn show(value: f64) -> String {
@@ -546,13 +551,22 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
             |v| v.abs() <= params.anchor_height,
         )?,
         vx: c.number("shake.v0", s.v0, 0.0, "(-∞, ∞)", |_| true)?,
+        // The posture at t = 0 is one of the strategy's two (it only breaks the tie of a
+        // start at rest); any other angle would be silently replaced.
         phi: c
             .number(
                 "shake.phi0_deg",
                 s.phi0_deg,
                 params.phi_minus.to_degrees(),
-                "[0, 90) degrees",
-                |d| (0.0..90.0).contains(&d),
+                &format!(
+                    "{{phi_minus_deg = {}, phi_plus_deg = {}}} degrees",
+                    round9(params.phi_minus.to_degrees()),
+                    round9(params.phi_plus.to_degrees())
+                ),
+                |d| {
+                    (d - params.phi_minus.to_degrees()).abs() < 1e-9
+                        || (d - params.phi_plus.to_degrees()).abs() < 1e-9
+                },
             )?
             .to_radians(),
     };
@@ -645,6 +659,45 @@ pub fn load_vibrate(
         paper.natural_length,
     )?;
     let kind = c.text("vibrate.web", v.web.clone(), "regular");
+    // A key that belongs to another kind of web would be silently ignored: refuse it.
+    // When a flag chose the web (`--strings`), it replaces the scene's web, so only keys from
+    // flags are checked against it.
+    let web_from_flag = c.overrides.flag("vibrate.web").is_some();
+    let given =
+        |key: &str, in_file: bool| (in_file && !web_from_flag) || c.overrides.flag(key).is_some();
+    for (key, in_file, kinds) in [
+        (
+            "vibrate.strings",
+            v.strings.is_some(),
+            ["regular", "regular"],
+        ),
+        ("vibrate.anchors", v.anchors.is_some(), ["points", "points"]),
+        (
+            "vibrate.strand_stiffness",
+            v.strand_stiffness.is_some(),
+            ["points", "points"],
+        ),
+        (
+            "vibrate.stretch",
+            v.stretch.is_some(),
+            ["regular", "continuum"],
+        ),
+    ] {
+        if given(key, in_file) && !kinds.contains(&kind.as_str()) {
+            return Err(c.error(
+                key,
+                format!(
+                    "applies only to web = \"{}\"{}; this web is \"{kind}\"",
+                    kinds[0],
+                    if kinds[0] != kinds[1] {
+                        format!(" or \"{}\"", kinds[1])
+                    } else {
+                        String::new()
+                    }
+                ),
+            ));
+        }
+    }
     let web = match kind.as_str() {
         "regular" | "continuum" => {
             // a > 0 is the model's assumption that the web is pre-stretched (§2.3).

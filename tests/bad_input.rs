@@ -267,3 +267,82 @@ fn runs_too_large_to_hold_are_refused_before_they_start() {
     );
     refused("whirl", &["--omega", "1e200"], &["--omega", "[0, 1000]"]);
 }
+
+#[test]
+fn a_folder_given_as_the_csv_file_is_refused_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("out");
+    std::fs::create_dir(&target).unwrap();
+    let out = run(
+        "whirl",
+        &[
+            "--solver",
+            "ode",
+            "--t-end",
+            "1",
+            "--csv",
+            target.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("folder"));
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("out")],
+        "left behind: {left:?}"
+    );
+}
+
+#[test]
+fn keys_for_another_kind_of_web_or_posture_are_refused_not_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let points = scene_file(
+        dir.path(),
+        "pts.toml",
+        "motion = \"vibrate\"\n[vibrate]\nweb = \"points\"\nanchors = [[0.3, 0.0], [-0.3, 0.0]]\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", points.to_str().unwrap(), "--stretch", "0.05"],
+        &["--stretch", "vibrate.stretch", "\"points\""],
+    );
+    let continuum = scene_file(
+        dir.path(),
+        "c.toml",
+        "motion = \"vibrate\"\n[vibrate]\nweb = \"continuum\"\nstrings = 6\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", continuum.to_str().unwrap()],
+        &["c.toml", "vibrate.strings", "\"regular\""],
+    );
+    let regular = scene_file(
+        dir.path(),
+        "r.toml",
+        "motion = \"vibrate\"\n[vibrate]\nstrand_stiffness = [1.0, 1.0, 1.0]\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", regular.to_str().unwrap()],
+        &["r.toml", "vibrate.strand_stiffness"],
+    );
+    let posture = scene_file(
+        dir.path(),
+        "p.toml",
+        "motion = \"shake\"\n[shake]\nphi0_deg = 10.0\n",
+    );
+    refused(
+        "shake",
+        &["--scene", posture.to_str().unwrap()],
+        &["p.toml", "shake.phi0_deg", "phi_plus_deg = 30"],
+    );
+}

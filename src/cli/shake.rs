@@ -227,9 +227,10 @@ pub fn summary(scene: &ShakeScene, run: &ShakeRun) -> String {
     if let crate::trajectory::RunEnd::Halted { t, position } = traj.end {
         let _ = writeln!(
             out,
-            "  halted (Filippov pseudo-equilibrium) at t = {t:.6} s, x = {:.4} mm (between 0 and h sin φ₊ = {:.4} mm)",
+            "  halted (Filippov pseudo-equilibrium) at t = {t:.6} s, x = {:.4} mm (between h sin φ₋ = {:.4} and h sin φ₊ = {:.4} mm)",
             position * 1e3,
-            p.leg_length * p.phi_plus.sin() * 1e3
+            p.swing_centre(p.phi_minus) * 1e3,
+            p.swing_centre(p.phi_plus) * 1e3
         );
     }
     let change = shake::energy_drift_within_swings(p, traj);

@@ -39,22 +39,6 @@ pub fn leg_tip(params: &ShakeParams, phi: f64, side: f64) -> [f64; 3] {
     [-h * phi.sin(), 0.0, side * h * phi.cos()]
 }
 
-/// The controller's first swing from the initial state: the sign of the velocity, or, at
-/// rest, where the strategy sends the body (the initial posture breaks a tie, as in the
-/// paper's Figure 2, which starts at φ = 0 swinging towards −x); `None` if it starts at a
-/// pseudo-equilibrium.
-fn first_direction(params: &ShakeParams, initial: &ShakeInitial) -> Option<f64> {
-    if initial.vx != 0.0 {
-        return Some(initial.vx.signum());
-    }
-    let preferred = if initial.phi == params.posture(1.0) && initial.phi != params.posture(-1.0) {
-        -1.0
-    } else {
-        1.0
-    };
-    params.departure(initial.x, preferred)
-}
-
 /// Run the shake scene from `initial` to `t_end`, sampling every `sample_dt`.
 pub fn run(
     params: &ShakeParams,
@@ -85,11 +69,11 @@ pub fn run(
     );
     world.insert_collider(ColliderBuilder::ball(BODY_RADIUS).density(0.0), Some(body));
 
-    let mut direction = first_direction(params, initial);
+    let mut direction = params.first_direction(initial);
     let mut halted: Option<(f64, f64)> = None;
     let mut phi = match direction {
         Some(d) => params.posture(d),
-        None => rest_posture(params, initial.x),
+        None => params.rest_posture(initial.x),
     };
     let mut strands = StrandSet::new();
     for (side, z) in [(1.0, params.anchor_height), (-1.0, -params.anchor_height)] {
@@ -169,7 +153,7 @@ pub fn run(
             let next = params.departure(x_turn, d);
             let phi_after = match next {
                 Some(next) => params.posture(next),
-                None => rest_posture(params, x_turn),
+                None => params.rest_posture(x_turn),
             };
             if let Some(n) = next {
                 switches.push(Switch {
@@ -234,11 +218,6 @@ pub fn run(
         switches,
         stats: EngineStats { steps, dt },
     }
-}
-
-/// The posture that balances the web with the body at rest at x: x = h sin φ (§3.1).
-fn rest_posture(params: &ShakeParams, x: f64) -> f64 {
-    (x / params.leg_length).clamp(-1.0, 1.0).asin()
 }
 
 /// The forces on the body for the next step: the strands' pull, and the web's viscous

@@ -151,6 +151,31 @@ impl ShakeParams {
     }
 }
 
+impl ShakeParams {
+    /// The posture that holds the body at rest at x, rad: the one whose swing centre is x,
+    /// h sin φ = x (§3.1) — where the spider stays at the Filippov pseudo-equilibrium.
+    pub fn rest_posture(&self, x: f64) -> f64 {
+        (x / self.leg_length).clamp(-1.0, 1.0).asin()
+    }
+
+    /// Direction (+1/−1) of the first swing from `initial`: the sign of its velocity, or, at
+    /// rest, where the strategy sends the body, the initial posture breaking a tie (the paper
+    /// starts Figure 2 at φ = 0, swinging towards −x); `None` if it starts at a
+    /// pseudo-equilibrium.
+    pub fn first_direction(&self, initial: &ShakeInitial) -> Option<f64> {
+        if initial.vx != 0.0 {
+            return Some(initial.vx.signum());
+        }
+        // `departure` takes the direction of the swing that just ended and turns back.
+        let previous = if initial.phi == self.posture(1.0) && initial.phi != self.posture(-1.0) {
+            -1.0
+        } else {
+            1.0
+        };
+        self.departure(initial.x, previous)
+    }
+}
+
 /// Initial state of a shake run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShakeInitial {
@@ -230,23 +255,13 @@ pub fn solve(
     t_end: f64,
     settings: &OdeSettings,
 ) -> ShakeRun {
-    let mut direction = initial.vx.signum();
-    let mut halted_at_start = false;
-    if initial.vx == 0.0 {
-        // At rest: the strategy decides; the initial posture breaks a tie (the paper starts
-        // Figure 2 at φ = 0, i.e. swinging towards −x).
-        let preferred = if initial.phi == params.posture(1.0) && initial.phi != params.posture(-1.0)
-        {
-            -1.0
-        } else {
-            1.0
-        };
-        match params.departure(initial.x, preferred) {
-            Some(d) => direction = d,
-            None => halted_at_start = true,
-        }
-    }
-    let phi0 = params.posture(direction);
+    let first = params.first_direction(initial);
+    let halted_at_start = first.is_none();
+    let direction = first.unwrap_or(1.0);
+    let phi0 = match first {
+        Some(d) => params.posture(d),
+        None => params.rest_posture(initial.x),
+    };
     let y0 = State::<3>::new(initial.x, initial.vx, phi0);
     let mut events = TurningPoints {
         params,
@@ -290,7 +305,7 @@ pub fn solve(
         OdeEnd::Stopped { t, y } => {
             // The Filippov solution rests at x with the posture that balances the web there.
             let x = y[0];
-            let phi = (x / params.leg_length).clamp(-1.0, 1.0).asin();
+            let phi = params.rest_posture(x);
             let mut k = samples.len();
             loop {
                 let ts = k as f64 * settings.sample_dt;

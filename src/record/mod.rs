@@ -41,12 +41,18 @@ impl AtomicFile {
             .expect("writer is present until commit")
     }
 
-    /// Flush, sync and rename into place.
+    /// Flush, sync and rename into place. On any error the temporary file is removed.
     pub fn commit(mut self) -> io::Result<()> {
         let writer = self.writer.take().expect("writer is present until commit");
-        let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        fs::rename(&self.temporary, &self.target)
+        let result = writer
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .and_then(|file| file.sync_all())
+            .and_then(|()| fs::rename(&self.temporary, &self.target));
+        if result.is_err() {
+            let _ = fs::remove_file(&self.temporary);
+        }
+        result
     }
 }
 
@@ -58,9 +64,15 @@ impl Drop for AtomicFile {
     }
 }
 
-/// Check before a run that `target` can be written: its folder exists or can be made, and
-/// a file can be created there. Leaves nothing behind.
+/// Check before a run that `target` can be written: it is not a folder, its folder exists
+/// or can be made (and is made), and a file can be created there. Leaves no file behind.
 pub fn check_writable(target: &Path) -> io::Result<()> {
+    if target.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "it is a folder; give a file name",
+        ));
+    }
     let probe = AtomicFile::create(target)?;
     drop(probe);
     Ok(())
