@@ -59,17 +59,21 @@ fn small_r_law_is_2_pi_k_times_1_minus_l0_over_2p() {
         "{stiffness} vs {}",
         web.small_r_stiffness()
     );
-    // Eq. (37)'s A agrees with it; eq. (44) as printed does not (docs/paper-notes.md).
+    // Eq. (37)'s A (the printed formula, written out here) is that stiffness over m; eq.
+    // (44) as printed is not (docs/paper-notes.md).
     let p = web.hoop_radius();
     let a_37 = 2.0 * std::f64::consts::PI * web.stiffness / web.mass
         * (1.0 - web.natural_length / (2.0 * p));
-    assert!((web.small_r_rate() / a_37 - 1.0).abs() < 1e-12);
+    assert!((stiffness / web.mass / a_37 - 1.0).abs() < 1e-3);
     assert!((web.paper_small_r_stiffness() / stiffness - 1.0).abs() > 0.1);
-    // The same law from N strings: eq. (16) with k = 2πk/N tends to the same stiffness.
-    let n = 64;
-    let k_n = 2.0 * std::f64::consts::PI * web.stiffness / n as f64;
-    let eq16 = n as f64 * k_n / 2.0 * (1.0 + web.stretch / p);
-    assert!((eq16 / web.small_r_stiffness() - 1.0).abs() < 1e-12);
+    // The same law measured on N discrete strands of stiffness 2πk/N (eq. 15), independent
+    // of the elliptic closed form.
+    let strings = -web.radial_force_strings(r, 256) / r;
+    assert!(
+        (strings / web.small_r_stiffness() - 1.0).abs() < 1e-3,
+        "{strings} vs {}",
+        web.small_r_stiffness()
+    );
 }
 
 #[test]

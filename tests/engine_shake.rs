@@ -70,10 +70,10 @@ fn pumping_engine_adds_2h_sin_phi_each_cycle_like_the_ode() {
     assert_eq!(gains_ode.len(), gains_engine.len());
     for (go, ge) in gains_ode.iter().zip(&gains_engine) {
         assert!((ge - go).abs() < 2e-8, "engine gain {ge}, ODE gain {go}");
-        // Both against eq. (29); the sampled maxima themselves carry ~1e-6 m of
-        // interpolation error (1 ms samples), hence the looser bound.
+        // Both against eq. (29); maxima read from 1 ms samples carry ~4e-7 m of
+        // interpolation error (the ODE's own is 4.0e-7 m), hence the looser bound.
         assert!(
-            (ge - expected).abs() < 1e-5,
+            (ge - expected).abs() < 2e-6,
             "engine gain {ge}, eq. (29) {expected}"
         );
     }

@@ -4,7 +4,7 @@
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::parry::mass_properties::MassProperties;
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyBuilder};
-use webdyn::engine::strand::{StrandBuilder, StrandSet, tension};
+use webdyn::engine::strand::{StrandBuilder, StrandSet};
 
 fn ball(
     world: &mut PhysicsWorld,
@@ -98,7 +98,7 @@ fn taut_strand_pulls_with_eq2_tension_towards_its_anchor() {
         .build();
     let force = strand.measure(&world.bodies);
     // Length 0.5 m, extension 0.3 m: tension 0.15 N along (−0.6, −0.8, 0).
-    let expected = tension(0.5, 0.2, 0.5);
+    let expected = 0.5 * (0.5 - 0.2); // eq. (2): k(ℓ − ℓ₀)
     assert!((strand.length() - 0.5).abs() < 1e-15);
     assert!((strand.tension() - expected).abs() < 1e-15);
     for (f, unit) in force.iter().zip([-0.6, -0.8, 0.0]) {

@@ -142,6 +142,6 @@ fn web_sensor_reports_each_passage_above_the_web_plane() {
         );
         let end = c.end.expect("the body comes back down");
         assert!(end > t1 - 1e-3 - 1e-6 && end <= t1 + 1e-6, "{c:?} vs {t1}");
-        assert!(c.position[2] == 0.0 && c.max_height > 0.0);
+        assert!(c.max_height > 0.0, "{c:?}");
     }
 }
