@@ -305,7 +305,6 @@ impl<const N: usize, E: Events<N>> Solout<f64, State<N>> for GridSolout<'_, N, E
             self.run.end = OdeEnd::NonFinite { t: t_curr };
             return ControlFlag::Terminate;
         }
-        self.run.steps += 1;
         if t_curr == t_prev {
             // The initial call (or a restart): the sample at t0 and the signs of g.
             self.emit_until(t_curr, t_curr, y_curr, interp);
@@ -314,6 +313,7 @@ impl<const N: usize, E: Events<N>> Solout<f64, State<N>> for GridSolout<'_, N, E
             }
             return ControlFlag::Continue;
         }
+        self.run.steps += 1;
         // The earliest sign change of any event function in this step.
         let mut first: Option<(usize, f64)> = None;
         for i in 0..self.events.count() {
@@ -410,13 +410,25 @@ where
     let result = solve_ode(&mut method, &system, t0, t_end, &y0, &mut solout);
     let mut run = solout.run;
     if let Err(error) = result {
-        let t = run.t.last().copied().unwrap_or(t0);
+        use differential_equations::error::Error;
+        // Where the solver gave up, when it says; else the last good sample.
+        let t = match &error {
+            Error::MaxSteps { t, .. } | Error::StepSize { t, .. } | Error::Stiffness { t, .. } => {
+                *t
+            }
+            _ => run.t.last().copied().unwrap_or(t0),
+        };
         if !matches!(run.end, OdeEnd::NonFinite { .. }) {
             run.end = OdeEnd::SolverFailed {
                 t,
                 message: format!("{error}"),
             };
         }
+    }
+    // A failure before the first step still leaves the initial state as the first sample.
+    if run.t.is_empty() {
+        run.t.push(t0);
+        run.y.push(y0);
     }
     run
 }
@@ -505,8 +517,9 @@ mod tests {
             sample_dt: 0.01,
             max_step: f64::INFINITY,
         };
-        // y = sin t: ẏ = 0 at π/2, where we flip the state (y → −y, so −1), then at 3π/2
-        // of the flipped motion (t = 3π/2, y back at... ) we stop.
+        // y = sin t: ẏ = 0 at t = π/2, where the handler flips the state to y = −1; the
+        // flipped motion is −sin t, whose next turning point is t = 3π/2 with y = +1, where
+        // the handler stops the run.
         let run = integrate(
             oscillator,
             0.0,

@@ -15,6 +15,7 @@ use std::fmt::Write;
 #[command(name = "shake", version)]
 pub struct ShakeArgs {
     #[command(flatten)]
+    /// The flags every command takes.
     pub common: CommonArgs,
     /// Strategy: pump (φ₋ while ẋ < 0, φ₊ while ẋ > 0) or damp (the opposite).
     #[arg(long, value_parser = ["pump", "damp"])]

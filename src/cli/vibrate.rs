@@ -18,6 +18,7 @@ use std::fmt::Write;
 #[command(name = "vibrate", version)]
 pub struct VibrateArgs {
     #[command(flatten)]
+    /// The flags every command takes.
     pub common: CommonArgs,
     /// Number of strands of a regular web (one straight up, as in eq. 35), or `inf` for
     /// the continuum web [default: 3].
@@ -253,14 +254,14 @@ pub fn summary(scene: &VibrateScene, trajectory: &Trajectory<VibrateSample>) -> 
     } else {
         writeln!(out, "  taut strands:                 between {lo} and {hi}")
     };
-    let energy: Vec<f64> = (0..x.len())
-        .map(|i| web.energy(x[i], y[i], vx[i], vy[i]))
-        .collect();
-    let e0 = energy.first().copied().unwrap_or(0.0);
+    let e0 = trajectory
+        .samples
+        .first()
+        .map_or(0.0, |s| web.energy(s.x, s.y, s.vx, s.vy));
     let _ = writeln!(
         out,
         "  energy drift:                 {:.2e} (relative to {e0:.4e} J)",
-        analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE)
+        energy_drift(scene, trajectory)
     );
     out
 }

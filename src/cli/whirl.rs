@@ -16,6 +16,7 @@ use std::fmt::Write;
 #[command(name = "whirl", version)]
 pub struct WhirlArgs {
     #[command(flatten)]
+    /// The flags every command takes.
     pub common: CommonArgs,
     /// Angular speed ω of the pivot, rad/s [default: 9].
     #[arg(long, value_name = "RAD_PER_S", allow_negative_numbers = true)]
@@ -222,15 +223,13 @@ pub fn summary(scene: &WhirlScene, trajectory: &Trajectory<WhirlSample>) -> Stri
             )
         }
     );
-    let jacobi: Vec<f64> = samples
-        .iter()
-        .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
-        .collect();
+    let start = samples
+        .first()
+        .map_or(0.0, |s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot));
     let _ = writeln!(
         out,
-        "  Jacobi integral drift: {:.2e} J/kg (of {:.4e})",
-        analysis::drift(&jacobi),
-        jacobi.first().copied().unwrap_or(0.0)
+        "  Jacobi integral drift: {:.2e} J/kg (of {start:.4e})",
+        jacobi_drift(scene, trajectory)
     );
     out
 }

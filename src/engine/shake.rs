@@ -48,7 +48,7 @@ pub fn run(
     settings: &EngineSettings,
 ) -> ShakeEngineRun {
     let per_sample = settings.steps_per_sample(sample_dt);
-    let dt = sample_dt / per_sample as f64;
+    let dt = settings.effective_dt(sample_dt);
     let mut world = super::world([0.0; 3], dt, settings.substeps);
     let m = params.mass;
     let body = world.insert_body(

@@ -66,7 +66,7 @@ pub fn run(
     settings: &EngineSettings,
 ) -> WhirlEngineRun {
     let per_sample = settings.steps_per_sample(sample_dt);
-    let dt = sample_dt / per_sample as f64;
+    let dt = settings.effective_dt(sample_dt);
     let mut world = super::world([0.0, 0.0, -params.gravity], dt, settings.substeps);
     let l = params.leg_length;
 
