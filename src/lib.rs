@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod cli;
+pub mod interrupt;
 pub mod model;
 pub mod ode;
 pub mod record;

@@ -90,6 +90,9 @@ pub enum OdeEnd<const N: usize> {
     NonFinite { t: f64 },
     /// The solver gave up (step size underflow, too many steps) at time `t`.
     SolverFailed { t: f64, message: String },
+    /// A stop was requested ([`crate::interrupt`], Ctrl-C); `t` is the start of the step
+    /// that saw it, and the samples up to `t` are kept.
+    Interrupted { t: f64 },
 }
 
 impl<const N: usize> OdeEnd<N> {
@@ -105,6 +108,10 @@ impl<const N: usize> OdeEnd<N> {
             OdeEnd::SolverFailed { t, message } => RunEnd::Failed {
                 t: *t,
                 reason: message.clone(),
+            },
+            OdeEnd::Interrupted { t } => RunEnd::Failed {
+                t: *t,
+                reason: "interrupted".into(),
             },
         }
     }
@@ -299,6 +306,12 @@ impl<const N: usize, E: Events<N>> Solout<f64, State<N>> for GridSolout<'_, N, E
             self.run.end = OdeEnd::NonFinite { t: t_curr };
             return ControlFlag::Terminate;
         }
+        if crate::interrupt::requested() {
+            // Stop before using this step: its samples and events are not located yet,
+            // and everything before it is already on the grid.
+            self.run.end = OdeEnd::Interrupted { t: t_prev };
+            return ControlFlag::Terminate;
+        }
         self.run.steps += 1;
         if t_curr == t_prev {
             // The initial call (or a restart): the sample at t0 and the signs of g.
@@ -405,7 +418,10 @@ where
     let mut run = solout.run;
     if let Err(error) = result {
         let t = run.t.last().copied().unwrap_or(t0);
-        if !matches!(run.end, OdeEnd::NonFinite { .. }) {
+        if !matches!(
+            run.end,
+            OdeEnd::NonFinite { .. } | OdeEnd::Interrupted { .. }
+        ) {
             run.end = OdeEnd::SolverFailed {
                 t,
                 message: format!("{error}"),

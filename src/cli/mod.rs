@@ -7,7 +7,7 @@ pub mod shake;
 pub mod vibrate;
 pub mod whirl;
 
-use crate::record;
+use crate::record::{self, RecordOptions, RecordedRun, rerun, view::View};
 use crate::scene::{Overrides, SceneError};
 use crate::trajectory::{Sample, Trajectory};
 use std::path::{Path, PathBuf};
@@ -31,6 +31,28 @@ pub struct CommonArgs {
     /// Write the trajectory as CSV to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Write the Rerun recording to FILE [default: recordings/<command>-<case>.rrd].
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+    /// Write the MCAP recording to FILE [default: recordings/<command>-<case>.mcap].
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
+    /// Write no recording files (a live viewer from --spawn/--connect still gets the run).
+    #[arg(long, conflicts_with_all = ["rrd", "mcap"])]
+    pub no_record: bool,
+    /// Spawn a Rerun viewer (`rerun` from PATH) and stream the run to it as well.
+    #[arg(long, conflicts_with = "connect")]
+    pub spawn: bool,
+    /// Stream the run to a running Rerun viewer as well
+    /// [default URL: rerun+http://127.0.0.1:9876/proxy].
+    #[arg(long, value_name = "URL")]
+    #[allow(clippy::option_option)]
+    // absent / `--connect` / `--connect URL`, as in Rerun's examples
+    pub connect: Option<Option<String>>,
+    /// Samples logged per simulated second to the recordings [default: 200]; the run's
+    /// last sample is always logged.
+    #[arg(long, value_name = "HZ")]
+    pub log_hz: Option<f64>,
 }
 
 impl CommonArgs {
@@ -40,12 +62,65 @@ impl CommonArgs {
         overrides.number("run.sample_dt", "--sample-dt", self.sample_dt);
     }
 
-    /// Refuse, before anything runs, an output path that cannot be written.
-    pub fn check_outputs(&self) -> Result<(), CliError> {
+    /// Refuse, before anything runs, an output path that cannot be written (including the
+    /// default recording paths of `view`'s run), and from here on let Ctrl-C stop the run
+    /// cleanly ([`crate::interrupt`]).
+    pub fn check_outputs<S: Sample>(&self, view: &dyn View<S>) -> Result<(), CliError> {
         if let Some(path) = &self.csv {
             check_output("--csv", path)?;
         }
+        if let Some(hz) = self.log_hz
+            && !(hz.is_finite() && hz > 0.0)
+        {
+            return Err(CliError::BadInput(format!(
+                "--log-hz {hz}: expected a positive number of samples per second"
+            )));
+        }
+        let options = self.record_options(view);
+        if let Some(path) = &options.rrd {
+            check_output("--rrd", path)?;
+        }
+        if let Some(path) = &options.mcap {
+            check_output("--mcap", path)?;
+        }
+        if let rerun::Live::Connect(url) = &options.live
+            && url.parse::<::rerun::external::re_uri::ProxyUri>().is_err()
+        {
+            return Err(CliError::BadInput(format!(
+                "--connect {url}: expected a Rerun proxy URL like {}",
+                rerun::default_connect_url()
+            )));
+        }
+        crate::interrupt::install();
         Ok(())
+    }
+
+    /// Where this run's recordings go: the flags' paths, else
+    /// `recordings/<command>-<case>.{rrd,mcap}`, none with `--no-record`.
+    pub fn record_options<S: Sample>(&self, view: &dyn View<S>) -> RecordOptions {
+        let stem = format!("{}-{}", view.command(), view.case());
+        let default = |ext: &str| Path::new("recordings").join(format!("{stem}.{ext}"));
+        let (rrd, mcap) = if self.no_record {
+            (None, None)
+        } else {
+            (
+                Some(self.rrd.clone().unwrap_or_else(|| default("rrd"))),
+                Some(self.mcap.clone().unwrap_or_else(|| default("mcap"))),
+            )
+        };
+        let live = match (&self.connect, self.spawn) {
+            (Some(url), _) => {
+                rerun::Live::Connect(url.clone().unwrap_or_else(rerun::default_connect_url))
+            }
+            (None, true) => rerun::Live::Spawn,
+            (None, false) => rerun::Live::None,
+        };
+        RecordOptions {
+            rrd,
+            mcap,
+            live,
+            log_hz: self.log_hz.unwrap_or(record::DEFAULT_LOG_HZ),
+        }
     }
 }
 
@@ -106,6 +181,24 @@ pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Re
             path.display(),
             trajectory.samples.len()
         );
+    }
+    Ok(())
+}
+
+/// Write the run's recordings (.rrd, .mcap, live viewer) as [`CommonArgs::record_options`]
+/// says: the ODE trajectory, and the engine's of the same motion when it ran.
+pub fn write_recordings<S: Sample>(
+    args: &CommonArgs,
+    view: &dyn View<S>,
+    ode: &Trajectory<S>,
+    engine: Option<&Trajectory<S>>,
+) -> Result<(), CliError> {
+    let options = args.record_options(view);
+    let run = RecordedRun { view, ode, engine };
+    record::record(&run, &options)
+        .map_err(|e| CliError::RunFailed(format!("recording failed: {e}")))?;
+    for path in [&options.rrd, &options.mcap].into_iter().flatten() {
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -41,7 +41,7 @@ pub fn scene(args: &ShakeArgs) -> Result<ShakeScene, CliError> {
 /// Run the `shake` command.
 pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
-    args.common.check_outputs()?;
+    args.common.check_outputs(&scene)?;
     let run = shake::solve(
         &scene.params,
         &scene.initial,
@@ -50,6 +50,7 @@ pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     );
     print_summary(&scene, &run);
     super::write_csv(&args.common, &run.trajectory)?;
+    super::write_recordings(&args.common, &scene, &run.trajectory, None)?;
     super::failure(&run.trajectory)
 }
 

@@ -75,7 +75,7 @@ pub fn scene(args: &VibrateArgs) -> Result<VibrateScene, CliError> {
 /// Run the `vibrate` command.
 pub fn run(args: VibrateArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
-    args.common.check_outputs()?;
+    args.common.check_outputs(&scene)?;
     let trajectory = vibrate::solve(
         &scene.web,
         &scene.initial,
@@ -84,6 +84,7 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
     );
     print_summary(&scene, &trajectory);
     super::write_csv(&args.common, &trajectory)?;
+    super::write_recordings(&args.common, &scene, &trajectory, None)?;
     super::failure(&trajectory)
 }
 

@@ -44,7 +44,7 @@ pub fn scene(args: &WhirlArgs) -> Result<WhirlScene, CliError> {
 /// Run the `whirl` command.
 pub fn run(args: WhirlArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
-    args.common.check_outputs()?;
+    args.common.check_outputs(&scene)?;
     let trajectory = whirl::solve(
         &scene.params,
         &scene.initial,
@@ -54,6 +54,7 @@ pub fn run(args: WhirlArgs) -> Result<(), CliError> {
     );
     print_summary(&scene, &trajectory);
     super::write_csv(&args.common, &trajectory)?;
+    super::write_recordings(&args.common, &scene, &trajectory, None)?;
     super::failure(&trajectory)
 }
 

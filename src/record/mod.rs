@@ -1,7 +1,18 @@
 //! Sinks for a run. Each writes under a temporary name beside the target and renames it
 //! when complete, so a reader never sees a half-written file.
+//!
+//! The recorders ([`rerun`], [`mcap`]) take a [`RecordedRun`]: the ODE trajectory, and
+//! optionally the engine's trajectory of the same motion, drawn by the scene's
+//! [`view::View`]. With both, the engine's body is the main drawing, the ODE's a ghost
+//! beside it, and the engine − ODE position error is a series of its own.
 
 pub mod csv;
+pub mod mcap;
+pub mod rerun;
+pub mod view;
+
+use crate::trajectory::{Sample, Solver, Trajectory};
+use view::View;
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
@@ -71,4 +82,277 @@ pub fn write_atomic(target: &Path, text: &[u8]) -> io::Result<()> {
     let mut file = AtomicFile::create(target)?;
     file.writer().write_all(text)?;
     file.commit()
+}
+
+/// A path reserved for a file that another library writes (the Rerun SDK's file sink):
+/// the writer gets [`AtomicPath::temporary`], [`AtomicPath::commit`] renames it into
+/// place, dropping it uncommitted removes it.
+pub struct AtomicPath {
+    target: PathBuf,
+    temporary: PathBuf,
+    committed: bool,
+}
+
+impl AtomicPath {
+    /// Reserve a temporary name beside `target` (creating missing parent folders).
+    pub fn new(target: &Path) -> io::Result<Self> {
+        let probe = AtomicFile::create(target)?;
+        let temporary = probe.temporary.clone();
+        // Keep the probe's (empty) file: the writer truncates it.
+        let mut probe = probe;
+        probe.writer = None;
+        Ok(Self {
+            target: target.to_path_buf(),
+            temporary,
+            committed: false,
+        })
+    }
+
+    /// Where the content is written until [`AtomicPath::commit`].
+    pub fn temporary(&self) -> &Path {
+        &self.temporary
+    }
+
+    /// The final path.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Rename the finished file into place.
+    pub fn commit(mut self) -> io::Result<()> {
+        fs::rename(&self.temporary, &self.target)?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicPath {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_file(&self.temporary);
+        }
+    }
+}
+
+/// A run to record: the trajectories of one motion and the scene that draws them.
+pub struct RecordedRun<'a, S: Sample> {
+    /// How the motion is drawn and which series are plotted.
+    pub view: &'a dyn View<S>,
+    /// The reduced-ODE trajectory (the reference).
+    pub ode: &'a Trajectory<S>,
+    /// The engine's trajectory of the same motion, if it ran.
+    pub engine: Option<&'a Trajectory<S>>,
+}
+
+impl<'a, S: Sample> RecordedRun<'a, S> {
+    /// A run of the ODE alone.
+    pub fn ode(view: &'a dyn View<S>, ode: &'a Trajectory<S>) -> Self {
+        Self {
+            view,
+            ode,
+            engine: None,
+        }
+    }
+
+    /// The default file stem, `<command>-<case>` (`whirl-omega9`).
+    pub fn stem(&self) -> String {
+        format!("{}-{}", self.view.command(), self.view.case())
+    }
+
+    /// The trajectories, ODE first.
+    pub fn trajectories(&self) -> Vec<&'a Trajectory<S>> {
+        std::iter::once(self.ode).chain(self.engine).collect()
+    }
+
+    /// The trajectory drawn solid: the engine's when there is one.
+    pub fn primary(&self) -> &'a Trajectory<S> {
+        self.engine.unwrap_or(self.ode)
+    }
+
+    /// Whether `solver`'s body is drawn as a ghost (the ODE beside an engine).
+    pub fn is_ghost(&self, solver: Solver) -> bool {
+        self.engine.is_some() && solver == Solver::Ode
+    }
+
+    /// |engine − ODE| of the body position at the samples both have, m, with the sample
+    /// index; `None` without an engine trajectory.
+    pub fn position_error(&self) -> Option<Vec<(usize, f64)>> {
+        let engine = self.engine?;
+        Some(
+            engine
+                .samples
+                .iter()
+                .zip(&self.ode.samples)
+                .enumerate()
+                .map(|(k, (e, o))| {
+                    let (a, b) = (e.position(), o.position());
+                    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                    (k, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
+                })
+                .collect(),
+        )
+    }
+
+    /// Largest strand tension over the logged samples of all trajectories (the top of the
+    /// colour scale), N; at least `f64::MIN_POSITIVE`.
+    pub fn max_tension(&self, indices: &[usize]) -> f64 {
+        let mut max = f64::MIN_POSITIVE;
+        for trajectory in self.trajectories() {
+            for &k in indices {
+                if let Some(sample) = trajectory.samples.get(k) {
+                    for strand in self.view.pose(sample).strands {
+                        if strand.tension.is_finite() {
+                            max = max.max(strand.tension);
+                        }
+                    }
+                }
+            }
+        }
+        max
+    }
+}
+
+/// Default of `--log-hz`: samples logged per simulated second. 200 Hz resolves the
+/// fastest default motion (the vibrate web's ~11 Hz) with ~18 points per cycle and keeps
+/// the 20 s whirl's recordings at a few MB.
+pub const DEFAULT_LOG_HZ: f64 = 200.0;
+
+/// Indices of the samples to log out of `len` spaced `sample_dt` apart, at about
+/// `log_hz` per simulated second: every n-th sample, and always the last one so the
+/// recording reaches the end (or the failure) of the run.
+pub fn logged_indices(len: usize, sample_dt: f64, log_hz: f64) -> Vec<usize> {
+    if len == 0 {
+        return Vec::new();
+    }
+    let stride = if log_hz.is_finite() && log_hz > 0.0 {
+        ((1.0 / (log_hz * sample_dt)).round() as usize).max(1)
+    } else {
+        1
+    };
+    let mut indices: Vec<usize> = (0..len).step_by(stride).collect();
+    if indices.last() != Some(&(len - 1)) {
+        indices.push(len - 1);
+    }
+    indices
+}
+
+/// Names of every plotted series of a sample: `state/<column>` for the sample's CSV
+/// columns after `t`, then the view's own (energy, tensions).
+pub fn series_names<S: Sample>(view: &dyn View<S>) -> Vec<String> {
+    S::COLUMNS[1..]
+        .iter()
+        .map(|c| format!("state/{c}"))
+        .chain(view.series_names())
+        .collect()
+}
+
+/// Values of [`series_names`] for one sample.
+pub fn series_values<S: Sample>(view: &dyn View<S>, sample: &S) -> Vec<f64> {
+    let mut values = sample.row();
+    values.remove(0);
+    values.extend(view.series(sample));
+    values
+}
+
+/// Colour of a strand, RGBA: slack strands light grey and translucent; taut ones from
+/// yellow (barely taut) to red (at `max_tension`).
+pub fn tension_color(tension: f64, max_tension: f64) -> [u8; 4] {
+    if tension <= 0.0 || !tension.is_finite() {
+        return SLACK_COLOR;
+    }
+    let f = (tension / max_tension).clamp(0.0, 1.0);
+    [
+        255,
+        (230.0 * (1.0 - f)).round() as u8,
+        (40.0 * (1.0 - f)).round() as u8,
+        255,
+    ]
+}
+
+/// Colour of a slack strand.
+pub const SLACK_COLOR: [u8; 4] = [160, 160, 160, 110];
+/// Colour of the body drawn solid.
+pub const BODY_COLOR: [u8; 4] = [40, 90, 200, 255];
+/// Colour of the ODE's body drawn as a ghost beside the engine's.
+pub const GHOST_COLOR: [u8; 4] = [200, 200, 220, 90];
+/// Colour of the legs.
+pub const LEG_COLOR: [u8; 4] = [60, 40, 20, 255];
+/// Colour of the body's trail.
+pub const TRAIL_COLOR: [u8; 4] = [80, 160, 255, 160];
+/// Colour of the pivot and its circle.
+pub const PIVOT_COLOR: [u8; 4] = [40, 170, 90, 255];
+
+/// Simulated seconds of the body's path drawn behind it.
+pub const TRAIL_SECONDS: f64 = 1.0;
+/// Most points in a drawn trail.
+pub const TRAIL_POINTS: usize = 100;
+
+/// The trail behind logged sample `i` of `indices`: the body's positions over the last
+/// [`TRAIL_SECONDS`], at most [`TRAIL_POINTS`] of them, oldest first.
+pub fn trail<S: Sample>(trajectory: &Trajectory<S>, indices: &[usize], i: usize) -> Vec<[f64; 3]> {
+    let k = indices[i];
+    let t = trajectory.samples[k].time();
+    let first = indices[..=i]
+        .iter()
+        .rposition(|&j| t - trajectory.samples[j].time() > TRAIL_SECONDS)
+        .map_or(0, |p| p + 1);
+    let span = &indices[first..=i];
+    let step = span.len().div_ceil(TRAIL_POINTS).max(1);
+    let mut points: Vec<[f64; 3]> = span
+        .iter()
+        .rev()
+        .step_by(step)
+        .map(|&j| trajectory.samples[j].position())
+        .collect();
+    points.reverse();
+    points
+}
+
+/// Where and how a run is recorded (the CLI's `--rrd`, `--mcap`, `--spawn`, `--connect`,
+/// `--log-hz`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordOptions {
+    /// The .rrd file, or `None` for none.
+    pub rrd: Option<PathBuf>,
+    /// The .mcap file, or `None` for none.
+    pub mcap: Option<PathBuf>,
+    /// Stream to a Rerun viewer as well.
+    pub live: rerun::Live,
+    /// Samples logged per simulated second.
+    pub log_hz: f64,
+}
+
+/// Why a recording could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// Creating, writing or renaming the file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        source: io::Error,
+    },
+    /// The Rerun SDK refused (bad URL, viewer not found, sink failure).
+    #[error("rerun: {0}")]
+    Rerun(String),
+    /// The MCAP writer failed.
+    #[error("{path}: mcap: {message}")]
+    Mcap {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+}
+
+/// Write every recording `options` asks for.
+pub fn record<S: Sample>(run: &RecordedRun<S>, options: &RecordOptions) -> Result<(), RecordError> {
+    if let Some(path) = &options.mcap {
+        mcap::write(path, run, options.log_hz)?;
+    }
+    if options.rrd.is_some() || options.live != rerun::Live::None {
+        rerun::write(options.rrd.as_deref(), &options.live, run, options.log_hz)?;
+    }
+    Ok(())
 }

@@ -1,0 +1,43 @@
+//! Ctrl-C (SIGINT) as a request to stop, not a kill: a process-wide flag set by a signal
+//! handler, polled by the ODE driver after every accepted step ([`crate::ode`]). A run
+//! that sees it ends like a failed one — the samples so far are kept, the recordings and
+//! CSV are written and finalized, and the command exits with code 1.
+//!
+//! A second Ctrl-C while the first is still being honoured terminates the process at
+//! once (the default behaviour), for the case where writing itself hangs.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+
+fn flag() -> &'static Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| Arc::new(AtomicBool::new(false)))
+}
+
+/// Install the SIGINT handler (idempotent). Until it is installed, Ctrl-C kills the
+/// process as usual.
+pub fn install() {
+    static INSTALLED: OnceLock<()> = OnceLock::new();
+    INSTALLED.get_or_init(|| {
+        use signal_hook::consts::SIGINT;
+        // Order matters: the conditional shutdown sees the flag as it was before this
+        // signal, so only a second SIGINT (flag already set) terminates.
+        let _ = signal_hook::flag::register_conditional_shutdown(SIGINT, 130, Arc::clone(flag()));
+        let _ = signal_hook::flag::register(SIGINT, Arc::clone(flag()));
+    });
+}
+
+/// True once a SIGINT has arrived (or [`request`] was called).
+pub fn requested() -> bool {
+    flag().load(Ordering::Relaxed)
+}
+
+/// Ask running integrations to stop, as a SIGINT would (for tests and embedders).
+pub fn request() {
+    flag().store(true, Ordering::Relaxed);
+}
+
+/// Clear the request (for tests and embedders that run again after an interrupt).
+pub fn clear() {
+    flag().store(false, Ordering::Relaxed);
+}

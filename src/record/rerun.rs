@@ -1,0 +1,402 @@
+//! A run as a Rerun recording (.rrd, and/or streamed to a live viewer).
+//!
+//! Entities (docs/recordings.md has the full table):
+//! - `world` — the 3D scene, z up: `world/web/anchors`, `world/pivot_circle`, `world/hoop`
+//!   (static), and per solver `world/<solver>/{body,legs,strands,trail,pivot}`;
+//! - `plots/<solver>/state/<column>`, `plots/<solver>/{energy|jacobi}`,
+//!   `plots/<solver>/tension/<strand>`, `plots/error/position` — time series;
+//! - `parameters` — the scene as a markdown table; `run/end` — how the run ended.
+//!
+//! Timelines: `sim_time` (the sample's simulated time, s) and `step` (the sample index).
+//! The wall-clock `log_time`/`log_tick` timelines are switched off so a recording's times
+//! are the simulation's alone.
+
+use super::view::ParameterValue;
+use super::{
+    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, RecordError, RecordedRun, TRAIL_COLOR,
+    logged_indices, series_names, series_values, tension_color, trail,
+};
+use crate::record::AtomicPath;
+use crate::trajectory::{RunEnd, Sample, Trajectory};
+use ::rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TimeSeriesView, Vertical};
+use ::rerun::sink::{FileSink, GrpcSink, LogSink};
+use ::rerun::{
+    AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars,
+    SeriesLines, TextDocument, TextLog, TimeColumn, ViewCoordinates,
+};
+use std::f64::consts::TAU;
+use std::path::Path;
+
+/// The Rerun application id of every webdyn recording.
+pub const APPLICATION_ID: &str = "webdyn";
+
+/// Streaming to a live viewer besides (or instead of) the file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Live {
+    /// No live viewer.
+    None,
+    /// Spawn a `rerun` viewer (from PATH) and stream to it (`--spawn`).
+    Spawn,
+    /// Stream to a running viewer at this URL (`--connect [URL]`), e.g.
+    /// `rerun+http://127.0.0.1:9876/proxy`.
+    Connect(String),
+}
+
+/// The URL `--connect` uses without a value, as in Rerun's own examples.
+pub fn default_connect_url() -> String {
+    format!(
+        "rerun+http://127.0.0.1:{}/proxy",
+        ::rerun::DEFAULT_SERVER_PORT
+    )
+}
+
+fn rerun_error(e: impl std::fmt::Display) -> RecordError {
+    RecordError::Rerun(e.to_string())
+}
+
+fn grpc_sink(url: &str) -> Result<GrpcSink, RecordError> {
+    let uri: ::rerun::external::re_uri::ProxyUri = url
+        .parse()
+        .map_err(|e| RecordError::Rerun(format!("{url}: not a Rerun proxy URL: {e}")))?;
+    Ok(GrpcSink::new(uri))
+}
+
+/// Record `run` to the .rrd at `path` (if any) and to the live viewer `live` asks for.
+/// The file is written under a temporary name and renamed once the SDK has flushed and
+/// closed it (footer included), so a reader never sees a half-written .rrd.
+pub fn write<S: Sample>(
+    path: Option<&Path>,
+    live: &Live,
+    run: &RecordedRun<S>,
+    log_hz: f64,
+) -> Result<(), RecordError> {
+    let file = match path {
+        Some(p) => Some(AtomicPath::new(p).map_err(|source| RecordError::Io {
+            path: p.to_path_buf(),
+            source,
+        })?),
+        None => None,
+    };
+    let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
+    if let Some(file) = &file {
+        sinks.push(Box::new(
+            FileSink::new(file.temporary()).map_err(rerun_error)?,
+        ));
+    }
+    match live {
+        Live::None => {}
+        Live::Spawn => {
+            let info = ::rerun::spawn(&::rerun::SpawnOptions::default()).map_err(rerun_error)?;
+            sinks.push(Box::new(grpc_sink(&format!(
+                "rerun+http://127.0.0.1:{}/proxy",
+                info.port
+            ))?));
+        }
+        Live::Connect(url) => sinks.push(Box::new(grpc_sink(url)?)),
+    }
+    if sinks.is_empty() {
+        return Ok(());
+    }
+    let rec = RecordingStreamBuilder::new(APPLICATION_ID)
+        .recording_id(run.stem())
+        .recording_name(run.stem())
+        // Explicit: the RERUN=off environment variable must not silently empty a file
+        // the user asked for.
+        .enabled(true)
+        .with_default_blueprint(blueprint(run))
+        .set_sinks(sinks)
+        .map_err(rerun_error)?;
+    rec.set_log_time_enabled(false);
+    rec.set_log_tick_enabled(false);
+    log_run(&rec, run, log_hz).map_err(rerun_error)?;
+    rec.flush_blocking().map_err(rerun_error)?;
+    // Dropping the only handle joins the sinks' threads: the file sink writes its footer
+    // and closes the file before we rename it.
+    drop(rec);
+    if let Some(file) = file {
+        let target = file.target().to_path_buf();
+        file.commit().map_err(|source| RecordError::Io {
+            path: target,
+            source,
+        })?;
+    }
+    Ok(())
+}
+
+/// The default layout: the 3D scene beside the plots of the drawn solver.
+fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
+    let primary = run.primary().solver.name();
+    let mut plots = vec![
+        TimeSeriesView::new("state")
+            .with_origin(format!("/plots/{primary}/state"))
+            .into(),
+        TimeSeriesView::new("energy / first integral")
+            .with_contents(["/plots/*/energy", "/plots/*/jacobi"].map(String::from))
+            .into(),
+    ];
+    if run
+        .view
+        .series_names()
+        .iter()
+        .any(|n| n.starts_with("tension/"))
+    {
+        plots.push(
+            TimeSeriesView::new("strand tension")
+                .with_origin(format!("/plots/{primary}/tension"))
+                .into(),
+        );
+    }
+    if run.engine.is_some() {
+        plots.push(
+            TimeSeriesView::new("engine − ODE position error")
+                .with_origin("/plots/error")
+                .into(),
+        );
+    }
+    Blueprint::new(Horizontal::new([
+        Spatial3DView::new("scene").with_origin("/world").into(),
+        Vertical::new(plots).into(),
+    ]))
+}
+
+fn f32x3(p: [f64; 3]) -> [f32; 3] {
+    [p[0] as f32, p[1] as f32, p[2] as f32]
+}
+
+fn circle_points(centre: [f64; 3], radius: f64) -> Vec<[f32; 3]> {
+    (0..=96)
+        .map(|i| {
+            let a = TAU * i as f64 / 96.0;
+            f32x3([
+                centre[0] + radius * a.cos(),
+                centre[1] + radius * a.sin(),
+                centre[2],
+            ])
+        })
+        .collect()
+}
+
+fn log_run<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    log_hz: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let view = run.view;
+    let fixed = view.fixed();
+    rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    if !fixed.anchors.is_empty() {
+        rec.log_static(
+            "world/web/anchors",
+            &Points3D::new(fixed.anchors.iter().map(|a| f32x3(*a)))
+                .with_radii([(0.4 * fixed.body_radius) as f32])
+                .with_colors([[90, 90, 90, 255]]),
+        )?;
+    }
+    for circle in &fixed.circles {
+        rec.log_static(
+            format!("world/{}", circle.name),
+            &LineStrips3D::new([circle_points(circle.centre, circle.radius)])
+                .with_radii([(0.1 * fixed.body_radius) as f32])
+                .with_colors([PIVOT_COLOR]),
+        )?;
+    }
+    log_parameters(rec, run)?;
+
+    let primary = run.primary();
+    let indices = logged_indices(primary.samples.len(), primary.sample_dt, log_hz);
+    let max_tension = run.max_tension(&indices);
+    for trajectory in run.trajectories() {
+        let indices = logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz);
+        log_series(rec, run, trajectory, &indices)?;
+        log_scene(rec, run, trajectory, &indices, max_tension)?;
+        log_end(rec, trajectory)?;
+    }
+    if let Some(error) = run.position_error() {
+        let kept: Vec<usize> = logged_indices(error.len(), primary.sample_dt, log_hz);
+        let times = kept.iter().map(|&i| primary.samples[error[i].0].time());
+        rec.log_static(
+            "plots/error/position",
+            &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
+        )?;
+        rec.send_columns(
+            "plots/error/position",
+            [
+                TimeColumn::new_sequence("step", kept.iter().map(|&i| error[i].0 as i64)),
+                TimeColumn::new_duration_secs("sim_time", times),
+            ],
+            Scalars::new(kept.iter().map(|&i| error[i].1)).columns_of_unit_batches()?,
+        )?;
+    }
+    Ok(())
+}
+
+fn log_parameters<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let view = run.view;
+    let parameters = view.parameters();
+    let mut markdown = format!(
+        "# {} {}\n\n| parameter | value | unit |\n| --- | --- | --- |\n",
+        view.command(),
+        view.case()
+    );
+    let mut properties = AnyValues::default()
+        .with_component::<::rerun::components::Text>("command", [view.command()])
+        .with_component::<::rerun::components::Text>("case", [view.case()]);
+    for p in &parameters {
+        let Ok(field) = ::rerun::ComponentIdentifier::try_new(&p.key) else {
+            continue;
+        };
+        match &p.value {
+            ParameterValue::Number(v) => {
+                markdown.push_str(&format!("| {} | {v} | {} |\n", p.key, p.unit));
+                properties = properties.with_component::<::rerun::components::Scalar>(field, [*v]);
+            }
+            ParameterValue::Text(v) => {
+                markdown.push_str(&format!("| {} | {v} | |\n", p.key));
+                properties =
+                    properties.with_component::<::rerun::components::Text>(field, [v.as_str()]);
+            }
+        }
+    }
+    rec.send_property("scene", &properties)?;
+    rec.log_static("parameters", &TextDocument::from_markdown(markdown))
+}
+
+fn time_columns<S: Sample>(trajectory: &Trajectory<S>, indices: &[usize]) -> [TimeColumn; 2] {
+    [
+        TimeColumn::new_sequence("step", indices.iter().map(|&k| k as i64)),
+        TimeColumn::new_duration_secs(
+            "sim_time",
+            indices.iter().map(|&k| trajectory.samples[k].time()),
+        ),
+    ]
+}
+
+/// Every series as one column each: far cheaper than a row per sample.
+fn log_series<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    trajectory: &Trajectory<S>,
+    indices: &[usize],
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let solver = trajectory.solver.name();
+    let names = series_names(run.view);
+    let rows: Vec<Vec<f64>> = indices
+        .iter()
+        .map(|&k| series_values(run.view, &trajectory.samples[k]))
+        .collect();
+    for (c, name) in names.iter().enumerate() {
+        let path = format!("plots/{solver}/{name}");
+        let label = name.rsplit('/').next().unwrap_or(name);
+        rec.log_static(
+            path.as_str(),
+            &SeriesLines::new().with_names([format!("{label} ({solver})")]),
+        )?;
+        rec.send_columns(
+            path.as_str(),
+            time_columns(trajectory, indices),
+            Scalars::new(rows.iter().map(|r| r[c])).columns_of_unit_batches()?,
+        )?;
+    }
+    Ok(())
+}
+
+/// The 3D drawing, one row per logged sample.
+fn log_scene<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    trajectory: &Trajectory<S>,
+    indices: &[usize],
+    max_tension: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let solver = trajectory.solver.name();
+    let ghost = run.is_ghost(trajectory.solver);
+    let fixed = run.view.fixed();
+    let radius = fixed.body_radius as f32;
+    let body_color = if ghost { GHOST_COLOR } else { BODY_COLOR };
+    let base = format!("world/{solver}");
+    for (i, &k) in indices.iter().enumerate() {
+        let sample = &trajectory.samples[k];
+        rec.set_time_sequence("step", k as i64);
+        rec.set_duration_secs("sim_time", sample.time());
+        let pose = run.view.pose(sample);
+        rec.log(
+            format!("{base}/body"),
+            &Points3D::new([f32x3(pose.body)])
+                .with_radii([radius])
+                .with_colors([body_color]),
+        )?;
+        if !pose.legs.is_empty() {
+            rec.log(
+                format!("{base}/legs"),
+                &LineStrips3D::new(pose.legs.iter().map(|l| [f32x3(l[0]), f32x3(l[1])]))
+                    .with_radii([0.15 * radius])
+                    .with_colors([if ghost { GHOST_COLOR } else { LEG_COLOR }]),
+            )?;
+        }
+        if !pose.strands.is_empty() {
+            rec.log(
+                format!("{base}/strands"),
+                &LineStrips3D::new(pose.strands.iter().map(|s| [f32x3(s.anchor), f32x3(s.end)]))
+                    .with_radii(pose.strands.iter().map(|s| {
+                        if s.tension > 0.0 {
+                            0.12 * radius
+                        } else {
+                            0.06 * radius
+                        }
+                    }))
+                    .with_colors(pose.strands.iter().map(|s| {
+                        if ghost {
+                            GHOST_COLOR
+                        } else {
+                            tension_color(s.tension, max_tension)
+                        }
+                    })),
+            )?;
+        }
+        if let Some(pivot) = pose.pivot {
+            rec.log(
+                format!("{base}/pivot"),
+                &Points3D::new([f32x3(pivot)])
+                    .with_radii([0.5 * radius])
+                    .with_colors([PIVOT_COLOR]),
+            )?;
+        }
+        rec.log(
+            format!("{base}/trail"),
+            &LineStrips3D::new([trail(trajectory, indices, i)
+                .into_iter()
+                .map(f32x3)
+                .collect::<Vec<_>>()])
+            .with_radii([0.1 * radius])
+            .with_colors([if ghost { GHOST_COLOR } else { TRAIL_COLOR }]),
+        )?;
+    }
+    Ok(())
+}
+
+/// How the run ended, at its last sample.
+fn log_end<S: Sample>(
+    rec: &RecordingStream,
+    trajectory: &Trajectory<S>,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let Some(last) = trajectory.samples.last() else {
+        return Ok(());
+    };
+    rec.set_time_sequence("step", trajectory.samples.len() as i64 - 1);
+    rec.set_duration_secs("sim_time", last.time());
+    let (text, level) = match &trajectory.end {
+        RunEnd::Completed => ("completed".to_string(), "INFO"),
+        RunEnd::Halted { t, position } => (
+            format!("halted at t = {t} s, x = {position} m (Filippov pseudo-equilibrium)"),
+            "INFO",
+        ),
+        RunEnd::Failed { t, reason } => (format!("failed at t = {t} s: {reason}"), "ERROR"),
+    };
+    rec.log(
+        format!("run/{}/end", trajectory.solver.name()),
+        &TextLog::new(text).with_level(level),
+    )
+}
