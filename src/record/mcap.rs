@@ -26,6 +26,7 @@ use crate::record::AtomicFile;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
 use ::mcap::records::{MessageHeader, Metadata};
 use ::mcap::{Compression, WriteOptions, Writer};
+use serde::Serialize;
 use serde_json::{Map, Value, json};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
@@ -67,37 +68,97 @@ fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
-fn stamp(t: f64) -> Value {
+/// `time` of the Foxglove schemas.
+#[derive(Serialize, Clone, Copy)]
+struct Stamp {
+    sec: u64,
+    nsec: u64,
+}
+
+fn stamp(t: f64) -> Stamp {
     let ns = nanos(t);
-    json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
+    Stamp {
+        sec: ns / 1_000_000_000,
+        nsec: ns % 1_000_000_000,
+    }
 }
 
-fn vector(p: [f64; 3]) -> Value {
-    json!({ "x": p[0], "y": p[1], "z": p[2] })
+#[derive(Serialize, Clone, Copy)]
+struct Vector3 {
+    x: f64,
+    y: f64,
+    z: f64,
 }
 
-fn color(c: [u8; 4]) -> Value {
+fn vector(p: [f64; 3]) -> Vector3 {
+    Vector3 {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
+#[derive(Serialize, Clone, Copy)]
+struct Quaternion {
+    x: f64,
+    y: f64,
+    z: f64,
+    w: f64,
+}
+
+const IDENTITY: Quaternion = Quaternion {
+    x: 0.0,
+    y: 0.0,
+    z: 0.0,
+    w: 1.0,
+};
+
+#[derive(Serialize, Clone, Copy)]
+struct FoxglovePose {
+    position: Vector3,
+    orientation: Quaternion,
+}
+
+fn pose_at(p: [f64; 3]) -> FoxglovePose {
+    FoxglovePose {
+        position: vector(p),
+        orientation: IDENTITY,
+    }
+}
+
+#[derive(Serialize, Clone, Copy)]
+struct Color {
+    r: f64,
+    g: f64,
+    b: f64,
+    a: f64,
+}
+
+fn color(c: [u8; 4]) -> Color {
     let f = |v: u8| f64::from(v) / 255.0;
-    json!({ "r": f(c[0]), "g": f(c[1]), "b": f(c[2]), "a": f(c[3]) })
+    Color {
+        r: f(c[0]),
+        g: f(c[1]),
+        b: f(c[2]),
+        a: f(c[3]),
+    }
 }
 
-fn identity_pose() -> Value {
-    json!({
-        "position": { "x": 0.0, "y": 0.0, "z": 0.0 },
-        "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 },
-    })
+/// `foxglove.SpherePrimitive`.
+#[derive(Serialize)]
+struct Sphere {
+    pose: FoxglovePose,
+    size: Vector3,
+    color: Color,
 }
 
-fn sphere(centre: [f64; 3], radius: f64, c: [u8; 4]) -> Value {
+fn sphere(centre: [f64; 3], radius: f64, c: [u8; 4]) -> Sphere {
     let d = 2.0 * radius;
-    json!({
-        "pose": {
-            "position": vector(centre),
-            "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 },
-        },
-        "size": { "x": d, "y": d, "z": d },
-        "color": color(c),
-    })
+    Sphere {
+        pose: pose_at(centre),
+        size: vector([d, d, d]),
+        color: color(c),
+    }
 }
 
 /// foxglove.LinePrimitive types.
@@ -105,30 +166,102 @@ const LINE_STRIP: u8 = 0;
 const LINE_LOOP: u8 = 1;
 const LINE_LIST: u8 = 2;
 
-fn line(kind: u8, points: &[[f64; 3]], thickness: f64, c: [u8; 4], colors: &[[u8; 4]]) -> Value {
-    json!({
-        "type": kind,
-        "pose": identity_pose(),
-        "thickness": thickness,
-        "scale_invariant": false,
-        "points": points.iter().map(|p| vector(*p)).collect::<Vec<_>>(),
-        "color": color(c),
-        "colors": colors.iter().map(|c| color(*c)).collect::<Vec<_>>(),
-        "indices": [],
-    })
+/// `foxglove.LinePrimitive`.
+#[derive(Serialize)]
+struct Line {
+    #[serde(rename = "type")]
+    kind: u8,
+    pose: FoxglovePose,
+    thickness: f64,
+    scale_invariant: bool,
+    points: Vec<Vector3>,
+    color: Color,
+    colors: Vec<Color>,
+    indices: Vec<u32>,
 }
 
-fn entity(t: f64, id: &str, spheres: Vec<Value>, lines: Vec<Value>) -> Value {
-    json!({
-        "timestamp": stamp(t),
-        "frame_id": WORLD_FRAME,
-        "id": id,
-        "lifetime": { "sec": 0, "nsec": 0 },
-        "frame_locked": false,
-        "metadata": [],
-        "spheres": spheres,
-        "lines": lines,
-    })
+fn line(kind: u8, points: &[[f64; 3]], thickness: f64, c: [u8; 4], colors: &[[u8; 4]]) -> Line {
+    Line {
+        kind,
+        pose: pose_at([0.0; 3]),
+        thickness,
+        scale_invariant: false,
+        points: points.iter().map(|p| vector(*p)).collect(),
+        color: color(c),
+        colors: colors.iter().map(|c| color(*c)).collect(),
+        indices: Vec::new(),
+    }
+}
+
+/// `duration` of the Foxglove schemas.
+#[derive(Serialize)]
+struct Duration {
+    sec: i64,
+    nsec: u32,
+}
+
+/// `foxglove.KeyValuePair`.
+#[derive(Serialize)]
+struct KeyValue {
+    key: String,
+    value: String,
+}
+
+/// `foxglove.SceneEntity`.
+#[derive(Serialize)]
+struct Entity {
+    timestamp: Stamp,
+    frame_id: &'static str,
+    id: String,
+    lifetime: Duration,
+    frame_locked: bool,
+    metadata: Vec<KeyValue>,
+    spheres: Vec<Sphere>,
+    lines: Vec<Line>,
+}
+
+fn entity(t: f64, id: &str, spheres: Vec<Sphere>, lines: Vec<Line>) -> Entity {
+    Entity {
+        timestamp: stamp(t),
+        frame_id: WORLD_FRAME,
+        id: id.to_string(),
+        // Zero: shown until replaced by the next update with the same id.
+        lifetime: Duration { sec: 0, nsec: 0 },
+        frame_locked: false,
+        metadata: Vec::new(),
+        spheres,
+        lines,
+    }
+}
+
+/// `foxglove.SceneEntityDeletion` (never sent: entities are replaced by id).
+#[derive(Serialize)]
+struct Deletion {}
+
+/// `foxglove.SceneUpdate`.
+#[derive(Serialize)]
+struct SceneUpdate {
+    deletions: Vec<Deletion>,
+    entities: Vec<Entity>,
+}
+
+/// `foxglove.FrameTransform`.
+#[derive(Serialize)]
+struct FrameTransform {
+    timestamp: Stamp,
+    parent_frame_id: &'static str,
+    child_frame_id: String,
+    translation: Vector3,
+    rotation: Quaternion,
+}
+
+/// `webdyn.PositionError`.
+#[derive(Serialize)]
+struct PositionError {
+    timestamp: Stamp,
+    t: f64,
+    step: usize,
+    position_error: f64,
 }
 
 // ---- JSON schemas ----
@@ -311,54 +444,151 @@ pub fn frame_transform_schema() -> Value {
     )
 }
 
-/// Put `value` at the `/`-separated `path` in `root`, making objects on the way.
-fn insert_path(root: &mut Map<String, Value>, path: &str, value: Value) {
-    match path.split_once('/') {
-        Some((head, rest)) => {
-            let child = root
-                .entry(head.to_string())
-                .or_insert_with(|| Value::Object(Map::new()));
-            if let Value::Object(map) = child {
-                insert_path(map, rest, value);
+/// The nesting of the state message: series names split at `/` (`state/theta` is
+/// `{"state": {"theta": …}}`), each leaf pointing at its value.
+#[derive(Debug)]
+enum Node {
+    Leaf { key: String, index: usize },
+    Group { key: String, children: Vec<Node> },
+}
+
+fn layout(names: &[String]) -> Vec<Node> {
+    fn insert(nodes: &mut Vec<Node>, path: &str, index: usize) {
+        match path.split_once('/') {
+            Some((head, rest)) => {
+                let position = nodes
+                    .iter()
+                    .position(|n| matches!(n, Node::Group { key, .. } if key == head));
+                let position = position.unwrap_or_else(|| {
+                    nodes.push(Node::Group {
+                        key: head.to_string(),
+                        children: Vec::new(),
+                    });
+                    nodes.len() - 1
+                });
+                if let Node::Group { children, .. } = &mut nodes[position] {
+                    insert(children, rest, index);
+                }
+            }
+            None => nodes.push(Node::Leaf {
+                key: path.to_string(),
+                index,
+            }),
+        }
+    }
+    let mut nodes = Vec::new();
+    for (index, name) in names.iter().enumerate() {
+        insert(&mut nodes, name, index);
+    }
+    nodes
+}
+
+fn layout_properties(nodes: &[Node]) -> Map<String, Value> {
+    nodes
+        .iter()
+        .map(|node| match node {
+            // A non-finite value is written as null (JSON has no NaN).
+            Node::Leaf { key, .. } => (key.clone(), json!({ "type": ["number", "null"] })),
+            Node::Group { key, children } => (
+                key.clone(),
+                json!({ "type": "object", "properties": layout_properties(children) }),
+            ),
+        })
+        .collect()
+}
+
+/// The JSON schema of the state messages of `layout`.
+fn state_schema(title: &str, nodes: &[Node]) -> Value {
+    let mut properties = layout_properties(nodes);
+    properties.insert("timestamp".into(), time_schema());
+    properties.insert(
+        "t".into(),
+        json!({ "type": "number", "description": "simulated time, s" }),
+    );
+    properties.insert(
+        "step".into(),
+        json!({ "type": "integer", "description": "sample index" }),
+    );
+    json!({ "title": title, "type": "object", "properties": properties })
+}
+
+/// One state message: written straight from the values, without building a JSON tree.
+struct StateMessage<'a> {
+    nodes: &'a [Node],
+    t: f64,
+    step: usize,
+    values: &'a [f64],
+}
+
+struct Group<'a> {
+    nodes: &'a [Node],
+    values: &'a [f64],
+}
+
+impl Serialize for Group<'_> {
+    fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.nodes.len()))?;
+        for node in self.nodes {
+            match node {
+                Node::Leaf { key, index } => map.serialize_entry(key, &self.values[*index])?,
+                Node::Group { key, children } => map.serialize_entry(
+                    key,
+                    &Group {
+                        nodes: children,
+                        values: self.values,
+                    },
+                )?,
             }
         }
-        None => {
-            root.insert(path.to_string(), value);
-        }
+        map.end()
     }
 }
 
-/// Turn an object of example values into a schema with the same shape.
-fn schema_of(title: &str, example: &Value) -> Value {
-    match example {
-        Value::Object(map) => {
-            let properties: Map<String, Value> = map
-                .iter()
-                .map(|(k, v)| (k.clone(), schema_of(k, v)))
-                .collect();
-            json!({ "title": title, "type": "object", "properties": properties })
+impl Serialize for StateMessage<'_> {
+    fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("timestamp", &stamp(self.t))?;
+        map.serialize_entry("t", &self.t)?;
+        map.serialize_entry("step", &self.step)?;
+        for node in self.nodes {
+            match node {
+                Node::Leaf { key, index } => map.serialize_entry(key, &self.values[*index])?,
+                Node::Group { key, children } => map.serialize_entry(
+                    key,
+                    &Group {
+                        nodes: children,
+                        values: self.values,
+                    },
+                )?,
+            }
         }
-        Value::String(_) => json!({ "type": "string" }),
-        Value::Number(n) if n.is_u64() => json!({ "type": "integer" }),
-        // A non-finite value is written as null (JSON has no NaN).
-        _ => json!({ "type": ["number", "null"] }),
+        map.end()
     }
-}
-
-fn state_message<S: Sample>(names: &[String], step: usize, sample: &S, values: &[f64]) -> Value {
-    let mut root = Map::new();
-    root.insert("timestamp".into(), stamp(sample.time()));
-    root.insert("t".into(), json!(sample.time()));
-    root.insert("step".into(), json!(step as u64));
-    for (name, v) in names.iter().zip(values) {
-        insert_path(&mut root, name, json!(v));
-    }
-    Value::Object(root)
 }
 
 struct McapOut<W: Write + Seek> {
     writer: Writer<W>,
     sequence: BTreeMap<u16, u32>,
+    tf_channel: u16,
+    buffer: Vec<u8>,
+}
+
+/// One solver's logged samples and channels, and how far they are written.
+struct Stream<'a, S: Sample> {
+    trajectory: &'a Trajectory<S>,
+    indices: Vec<usize>,
+    scene_channel: u16,
+    state_channel: u16,
+    cursor: usize,
+}
+
+impl<S: Sample> Stream<'_, S> {
+    fn next_time(&self) -> Option<f64> {
+        let k = *self.indices.get(self.cursor)?;
+        Some(self.trajectory.samples[k].time())
+    }
 }
 
 impl<W: Write + Seek> McapOut<W> {
@@ -366,6 +596,8 @@ impl<W: Write + Seek> McapOut<W> {
         Self {
             writer,
             sequence: BTreeMap::new(),
+            tf_channel: 0,
+            buffer: Vec::new(),
         }
     }
 
@@ -381,7 +613,7 @@ impl<W: Write + Seek> McapOut<W> {
             .add_channel(schema_id, topic, "json", &BTreeMap::new())
     }
 
-    fn send(&mut self, channel: u16, t: f64, message: &Value) -> ::mcap::McapResult<()> {
+    fn send(&mut self, channel: u16, t: f64, message: &impl Serialize) -> ::mcap::McapResult<()> {
         let sequence = self.sequence.entry(channel).or_insert(0);
         let header = MessageHeader {
             channel_id: channel,
@@ -390,8 +622,9 @@ impl<W: Write + Seek> McapOut<W> {
             publish_time: nanos(t),
         };
         *sequence += 1;
-        let data = serde_json::to_vec(message).expect("a JSON value serialises");
-        self.writer.write_to_known_channel(&header, &data)
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message).expect("messages serialise to JSON");
+        self.writer.write_to_known_channel(&header, &self.buffer)
     }
 
     fn write_run<S: Sample>(
@@ -405,56 +638,42 @@ impl<W: Write + Seek> McapOut<W> {
         let scene_schema = scene_update_schema();
         let fixed_channel = self.channel("/scene/fixed", "foxglove.SceneUpdate", &scene_schema)?;
         self.send(fixed_channel, 0.0, &fixed_scene(&fixed))?;
-        let tf_channel =
+        self.tf_channel =
             self.channel("/tf", "foxglove.FrameTransform", &frame_transform_schema())?;
 
         let primary = run.primary();
         let indices = logged_indices(primary.samples.len(), primary.sample_dt, log_hz);
         let max_tension = run.max_tension(&indices);
-        let names = series_names(view);
+        let nodes = layout(&series_names(view));
+        let state_name = format!("webdyn.{}.State", view.command());
+        let state_schema = state_schema(&state_name, &nodes);
+        let mut streams = Vec::new();
         for trajectory in run.trajectories() {
             let solver = trajectory.solver.name();
-            let indices = logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz);
+            if trajectory.samples.is_empty() {
+                continue;
+            }
             let scene_channel = self.channel(
                 &format!("/scene/{solver}"),
                 "foxglove.SceneUpdate",
                 &scene_schema,
             )?;
-            let Some(first) = trajectory.samples.first() else {
-                continue;
-            };
-            let state_name = format!("webdyn.{}.State", view.command());
-            let example = state_message(&names, 0, first, &series_values(view, first));
-            let state_channel = self.channel(
-                &format!("/{solver}/state"),
-                &state_name,
-                &schema_of(&state_name, &example),
-            )?;
-            let ghost = run.is_ghost(trajectory.solver);
-            for (i, &k) in indices.iter().enumerate() {
-                let sample = &trajectory.samples[k];
-                let t = sample.time();
-                let pose = view.pose(sample);
-                let body_frame = format!("{solver}_body");
-                self.send(
-                    tf_channel,
-                    t,
-                    &json!({
-                        "timestamp": stamp(t),
-                        "parent_frame_id": WORLD_FRAME,
-                        "child_frame_id": body_frame,
-                        "translation": vector(pose.body),
-                        "rotation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 },
-                    }),
-                )?;
-                let path = trail(trajectory, &indices, i);
-                let update = solver_scene(solver, t, &pose, &path, &fixed, ghost, max_tension);
-                self.send(scene_channel, t, &update)?;
-                let values = series_values(view, sample);
-                self.send(state_channel, t, &state_message(&names, k, sample, &values))?;
-            }
+            let state_channel =
+                self.channel(&format!("/{solver}/state"), &state_name, &state_schema)?;
+            streams.push(Stream {
+                trajectory,
+                indices: logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz),
+                scene_channel,
+                state_channel,
+                cursor: 0,
+            });
         }
-        if let Some(error) = run.position_error() {
+        let error = run.position_error();
+        let error_indices = error
+            .as_ref()
+            .map(|e| logged_indices(e.len(), primary.sample_dt, log_hz))
+            .unwrap_or_default();
+        let error_channel = if error.is_some() {
             let schema = object(
                 "webdyn.PositionError",
                 &[
@@ -464,18 +683,93 @@ impl<W: Write + Seek> McapOut<W> {
                     ("position_error", number()),
                 ],
             );
-            let channel = self.channel("/error", "webdyn.PositionError", &schema)?;
-            for i in logged_indices(error.len(), primary.sample_dt, log_hz) {
-                let (k, e) = error[i];
-                let t = primary.samples[k].time();
-                self.send(
-                    channel,
-                    t,
-                    &json!({ "timestamp": stamp(t), "t": t, "step": k, "position_error": e }),
-                )?;
+            Some(self.channel("/error", "webdyn.PositionError", &schema)?)
+        } else {
+            None
+        };
+        let mut error_cursor = 0;
+        // Messages in time order across solvers, so chunks' time ranges do not overlap and
+        // a streaming reader sees the two bodies side by side.
+        loop {
+            let next = streams
+                .iter()
+                .enumerate()
+                .filter_map(|(s, stream)| stream.next_time().map(|t| (s, t)))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            let error_next = error
+                .as_ref()
+                .zip(error_indices.get(error_cursor))
+                .map(|(e, &i)| primary.samples[e[i].0].time());
+            match (next, error_next) {
+                (None, None) => break,
+                (Some((s, t)), e) if e.is_none_or(|te| t <= te) => {
+                    self.write_sample(run, &streams[s], &nodes, max_tension)?;
+                    streams[s].cursor += 1;
+                }
+                _ => {
+                    let (Some(e), Some(channel)) = (&error, error_channel) else {
+                        break;
+                    };
+                    let (k, value) = e[error_indices[error_cursor]];
+                    let t = primary.samples[k].time();
+                    self.send(
+                        channel,
+                        t,
+                        &PositionError {
+                            timestamp: stamp(t),
+                            t,
+                            step: k,
+                            position_error: value,
+                        },
+                    )?;
+                    error_cursor += 1;
+                }
             }
         }
         Ok(())
+    }
+
+    /// The transform, scene update and state of one logged sample of one solver.
+    fn write_sample<S: Sample>(
+        &mut self,
+        run: &RecordedRun<S>,
+        stream: &Stream<S>,
+        nodes: &[Node],
+        max_tension: f64,
+    ) -> ::mcap::McapResult<()> {
+        let trajectory = stream.trajectory;
+        let solver = trajectory.solver.name();
+        let (i, k) = (stream.cursor, stream.indices[stream.cursor]);
+        let sample = &trajectory.samples[k];
+        let t = sample.time();
+        let pose = run.view.pose(sample);
+        self.send(
+            self.tf_channel,
+            t,
+            &FrameTransform {
+                timestamp: stamp(t),
+                parent_frame_id: WORLD_FRAME,
+                child_frame_id: format!("{solver}_body"),
+                translation: vector(pose.body),
+                rotation: IDENTITY,
+            },
+        )?;
+        let path = trail(trajectory, &stream.indices, i);
+        let ghost = run.is_ghost(trajectory.solver);
+        let fixed = run.view.fixed();
+        let update = solver_scene(solver, t, &pose, &path, &fixed, ghost, max_tension);
+        self.send(stream.scene_channel, t, &update)?;
+        let values = series_values(run.view, sample);
+        self.send(
+            stream.state_channel,
+            t,
+            &StateMessage {
+                nodes,
+                t,
+                step: k,
+                values: &values,
+            },
+        )
     }
 
     /// Metadata records: the scene's parameters, and how each solver's run ended.
@@ -519,7 +813,7 @@ fn end_text<S: Sample>(trajectory: &Trajectory<S>) -> String {
     }
 }
 
-fn fixed_scene(fixed: &Fixed) -> Value {
+fn fixed_scene(fixed: &Fixed) -> SceneUpdate {
     let mut entities = Vec::new();
     if !fixed.anchors.is_empty() {
         entities.push(entity(
@@ -557,7 +851,10 @@ fn fixed_scene(fixed: &Fixed) -> Value {
             )],
         ));
     }
-    json!({ "deletions": [], "entities": entities })
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities,
+    }
 }
 
 fn solver_scene(
@@ -568,7 +865,7 @@ fn solver_scene(
     fixed: &Fixed,
     ghost: bool,
     max_tension: f64,
-) -> Value {
+) -> SceneUpdate {
     let r = fixed.body_radius;
     let tint = |c: [u8; 4]| if ghost { GHOST_COLOR } else { c };
     let mut entities = vec![entity(
@@ -623,5 +920,8 @@ fn solver_scene(
             vec![line(LINE_STRIP, path, 0.15 * r, tint(TRAIL_COLOR), &[])],
         ));
     }
-    json!({ "deletions": [], "entities": entities })
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities,
+    }
 }

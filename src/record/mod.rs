@@ -285,7 +285,7 @@ pub const PIVOT_COLOR: [u8; 4] = [40, 170, 90, 255];
 /// Simulated seconds of the body's path drawn behind it.
 pub const TRAIL_SECONDS: f64 = 1.0;
 /// Most points in a drawn trail.
-pub const TRAIL_POINTS: usize = 100;
+pub const TRAIL_POINTS: usize = 50;
 
 /// The trail behind logged sample `i` of `indices`: the body's positions over the last
 /// [`TRAIL_SECONDS`], at most [`TRAIL_POINTS`] of them, oldest first.

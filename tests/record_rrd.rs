@@ -1,0 +1,196 @@
+//! .rrd recordings read back with Rerun's own decoder (`re_log_encoding` through the
+//! `rerun` crate's `rrd` feature): the entities are there, on the `sim_time` and `step`
+//! timelines, and a logged value equals the trajectory's.
+
+mod common;
+
+use common::*;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::external::re_log_types::LogMsg;
+use rerun::log::Chunk;
+use std::collections::BTreeSet;
+use std::path::Path;
+use webdyn::record::rerun::{self as rrd, Live};
+use webdyn::record::{RecordedRun, logged_indices};
+use webdyn::trajectory::Solver;
+
+fn read_chunks(path: &Path) -> Vec<Chunk> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    DecoderApp::decode_eager(file)
+        .unwrap()
+        .filter_map(|msg| match msg.unwrap() {
+            LogMsg::ArrowMsg(store, arrow) if store.is_recording() => {
+                Some(Chunk::from_arrow_msg(&arrow).unwrap())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+fn entity_paths(chunks: &[Chunk]) -> BTreeSet<String> {
+    chunks.iter().map(|c| c.entity_path().to_string()).collect()
+}
+
+/// Every (sim_time ns, scalar) logged at `entity`.
+fn scalars(chunks: &[Chunk], entity: &str) -> Vec<(i64, f64)> {
+    let component = rerun::Scalars::descriptor_scalars().component;
+    let mut values = Vec::new();
+    for chunk in chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == entity)
+    {
+        let times = chunk.iter_component_indices("sim_time".into(), component);
+        let data = chunk.iter_component::<rerun::components::Scalar>(component);
+        for ((time, _), batch) in times.zip(data) {
+            values.push((time.as_i64(), batch[0].0.0));
+        }
+    }
+    values.sort_by_key(|v| v.0);
+    values
+}
+
+#[test]
+fn whirl_rrd_holds_the_scene_plots_and_the_trajectory_values() {
+    let scene = whirl_scene(3.0);
+    let trajectory = whirl_run(&scene, scene.run.rtol);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("whirl.rrd");
+    let log_hz = 50.0;
+    rrd::write(
+        Some(&path),
+        &Live::None,
+        &RecordedRun::ode(&scene, &trajectory),
+        log_hz,
+    )
+    .unwrap();
+    let chunks = read_chunks(&path);
+    let paths = entity_paths(&chunks);
+    for expected in [
+        "/world",
+        "/world/pivot_circle",
+        "/world/ode/body",
+        "/world/ode/legs",
+        "/world/ode/pivot",
+        "/world/ode/trail",
+        "/plots/ode/state/theta",
+        "/plots/ode/state/zeta",
+        "/plots/ode/state/theta_dot",
+        "/plots/ode/jacobi",
+        "/parameters",
+        "/run/ode/end",
+    ] {
+        assert!(
+            paths.contains(expected),
+            "{expected} missing from {paths:?}"
+        );
+    }
+    for chunk in chunks.iter().filter(|c| !c.is_static()) {
+        let timelines: BTreeSet<String> = chunk.timelines().keys().map(|t| t.to_string()).collect();
+        assert_eq!(
+            timelines,
+            BTreeSet::from(["sim_time".to_string(), "step".to_string()]),
+            "{}",
+            chunk.entity_path()
+        );
+    }
+
+    let logged = logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz);
+    let theta = scalars(&chunks, "/plots/ode/state/theta");
+    assert_eq!(theta.len(), logged.len());
+    for ((time, value), &k) in theta.iter().zip(&logged) {
+        let sample = &trajectory.samples[k];
+        assert_eq!(*time as u64, nanos(sample.t));
+        assert_eq!(*value, sample.theta);
+    }
+    let body_frames = chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/world/ode/body")
+        .map(|c| c.num_rows())
+        .sum::<usize>();
+    assert_eq!(body_frames, logged.len());
+    // Only the file is left: the temporary name was renamed away.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn engine_beside_ode_in_rrd_has_ghost_and_error_series() {
+    let scene = whirl_scene(1.0);
+    let ode = whirl_run(&scene, 1e-10);
+    let mut engine = whirl_run(&scene, 1e-5);
+    engine.solver = Solver::Engine;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("both.rrd");
+    let run = RecordedRun {
+        view: &scene,
+        ode: &ode,
+        engine: Some(&engine),
+    };
+    rrd::write(Some(&path), &Live::None, &run, 100.0).unwrap();
+    let chunks = read_chunks(&path);
+    let paths = entity_paths(&chunks);
+    for expected in [
+        "/world/ode/body",
+        "/world/engine/body",
+        "/plots/engine/state/theta",
+        "/plots/error/position",
+    ] {
+        assert!(
+            paths.contains(expected),
+            "{expected} missing from {paths:?}"
+        );
+    }
+    let error = scalars(&chunks, "/plots/error/position");
+    assert!(!error.is_empty());
+    assert!(error.iter().all(|(_, e)| *e >= 0.0 && *e < 1e-3));
+}
+
+#[test]
+fn shake_and_vibrate_rrds_hold_strands_and_tensions() {
+    let dir = tempfile::tempdir().unwrap();
+    let shake = shake_scene();
+    let trajectory = shake_run(&shake);
+    let path = dir.path().join("shake.rrd");
+    rrd::write(
+        Some(&path),
+        &Live::None,
+        &RecordedRun::ode(&shake, &trajectory),
+        200.0,
+    )
+    .unwrap();
+    let chunks = read_chunks(&path);
+    let paths = entity_paths(&chunks);
+    for expected in [
+        "/world/web/anchors",
+        "/world/ode/strands",
+        "/world/ode/legs",
+        "/plots/ode/tension/upper",
+        "/plots/ode/energy",
+    ] {
+        assert!(
+            paths.contains(expected),
+            "{expected} missing from {paths:?}"
+        );
+    }
+    let p = &shake.params;
+    let s = &trajectory.samples[0];
+    let energy = scalars(&chunks, "/plots/ode/energy");
+    assert_eq!(energy[0].1, p.energy(s.x, s.vx, s.phi));
+
+    let vibrate = vibrate_scene();
+    let trajectory = vibrate_run(&vibrate);
+    let path = dir.path().join("vibrate.rrd");
+    rrd::write(
+        Some(&path),
+        &Live::None,
+        &RecordedRun::ode(&vibrate, &trajectory),
+        200.0,
+    )
+    .unwrap();
+    let chunks = read_chunks(&path);
+    let tension = scalars(&chunks, "/plots/ode/tension/strand_1");
+    let webdyn::model::vibrate::Web::Strands(web) = &vibrate.web else {
+        panic!("default vibrate web has strands");
+    };
+    let s = &trajectory.samples[0];
+    assert_eq!(tension[0].1, web.tension(0, s.x, s.y));
+}
