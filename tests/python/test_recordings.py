@@ -1,0 +1,170 @@
+"""The recordings of the three default runs and of an interrupted run, opened by the
+formats' own clients: the `rerun` CLI and Python SDK of the crate's version, and the
+Python `mcap` reader."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from rerun.experimental import RrdReader
+
+from conftest import RUNS, Recorded, rerun_cli
+
+COMMANDS = list(RUNS)
+
+# What each motion's recording must show: 3D entities and plotted series.
+ENTITIES = {
+    "shake": ["/world/web/anchors", "/world/ode/strands", "/world/ode/legs",
+              "/plots/ode/state/x", "/plots/ode/state/phi", "/plots/ode/energy",
+              "/plots/ode/tension/upper"],
+    "whirl": ["/world/pivot_circle", "/world/ode/pivot", "/world/ode/legs",
+              "/plots/ode/state/theta", "/plots/ode/state/zeta", "/plots/ode/jacobi"],
+    "vibrate": ["/world/web/anchors", "/world/ode/strands", "/plots/ode/state/x",
+                "/plots/ode/state/y", "/plots/ode/energy", "/plots/ode/tension/strand_1"],
+}
+COMMON_ENTITIES = ["/world", "/world/ode/body", "/world/ode/trail", "/parameters",
+                   "/run/ode/end"]
+# A column of the CSV and the series that logs it.
+CHECKED_SERIES = {"shake": "x", "whirl": "theta", "vibrate": "y"}
+
+
+def csv_rows(path: Path) -> list[dict[str, float]]:
+    with path.open() as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def test_rerun_cli_is_the_crates_version() -> None:
+    result = rerun_cli("--version")
+    assert result.returncode == 0
+    assert " 0.36.3 " in result.stdout
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_default_run_succeeds_and_writes_both_recordings(recordings, command) -> None:
+    run = recordings[command]
+    assert run.returncode == 0, run.stderr
+    assert run.rrd.stat().st_size > 0
+    assert run.mcap.stat().st_size > 0
+    leftovers = [p.name for p in run.rrd.parent.iterdir() if "partial" in p.name]
+    assert leftovers == []
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_rrd_verify_accepts_the_recording(recordings, command) -> None:
+    result = rerun_cli("rrd", "verify", str(recordings[command].rrd))
+    assert result.returncode == 0, result.stderr
+    assert "verified without error" in result.stdout + result.stderr
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_rrd_contents_match_the_run(recordings, command) -> None:
+    run = recordings[command]
+    reader = RrdReader(run.rrd)
+    (recording,) = reader.recordings()
+    assert recording.application_id == "webdyn"
+    assert recording.recording_id == RUNS[command]
+    assert reader.blueprints(), "a default blueprint is stored with the recording"
+
+    chunks = reader.stream(store=recording).to_chunks()
+    paths = {c.entity_path for c in chunks}
+    for entity in COMMON_ENTITIES + ENTITIES[command]:
+        assert entity in paths, f"{entity} missing from {sorted(paths)}"
+    for chunk in chunks:
+        if not chunk.is_static:
+            assert sorted(chunk.timeline_names) == ["sim_time", "step"], chunk.entity_path
+
+    # The logged series equals the CSV of the same run at the logged steps.
+    column = CHECKED_SERIES[command]
+    rows = csv_rows(run.csv)
+    series = [
+        c for c in chunks if c.entity_path == f"/plots/ode/state/{column}" and not c.is_static
+    ]
+    logged = 0
+    for chunk in series:
+        batch = chunk.to_record_batch()
+        steps = batch.column("step").to_pylist()
+        times = batch.column("sim_time").to_pylist()
+        values = batch.column("Scalars:scalars").to_pylist()
+        for step, time, value in zip(steps, times, values):
+            row = rows[step]
+            assert value == [row[column]]
+            assert abs(time.total_seconds() - row["t"]) < 1e-6
+            logged += 1
+    assert logged > 10
+    # The last sample of the run is always logged.
+    last_steps = max(max(c.to_record_batch().column("step").to_pylist()) for c in series)
+    assert last_steps == len(rows) - 1
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_rerun_mcap_check_accepts_the_mcap(recordings, command) -> None:
+    result = rerun_cli("mcap", "check", str(recordings[command].mcap))
+    assert result.returncode == 0, result.stderr
+    assert "/scene/fixed" in result.stdout
+    # One row per channel: status, id, chunks, topic, issues.
+    rows = [line.split() for line in result.stdout.splitlines() if " /" in line]
+    assert len(rows) == 4
+    assert all(row[0] == "ok" and row[-1] == "—" for row in rows), result.stdout
+
+
+def summary_of(path: Path):
+    with path.open("rb") as f:
+        reader = make_reader(f)
+        return reader.get_summary(), reader.get_header()
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_mcap_summary_schemas_and_counts_match_the_run(recordings, command) -> None:
+    run = recordings[command]
+    summary, _ = summary_of(run.mcap)
+    schemas = {s.name: s for s in summary.schemas.values()}
+    assert schemas["foxglove.SceneUpdate"].encoding == "jsonschema"
+    assert schemas["foxglove.FrameTransform"].encoding == "jsonschema"
+    assert schemas[f"webdyn.{command}.State"].encoding == "jsonschema"
+    json.loads(schemas["foxglove.SceneUpdate"].data)  # a real JSON schema
+    topics = {c.topic: c for c in summary.channels.values()}
+    assert set(topics) == {"/scene/fixed", "/scene/ode", "/tf", "/ode/state"}
+    assert all(c.message_encoding == "json" for c in topics.values())
+
+    stats = summary.statistics
+    counts = {topic: stats.channel_message_counts[c.id] for topic, c in topics.items()}
+    assert counts["/scene/fixed"] == 1
+    assert counts["/scene/ode"] == counts["/ode/state"] == counts["/tf"] > 10
+    rows = csv_rows(run.csv)
+    assert stats.message_start_time == 0
+    assert stats.message_end_time == round(rows[-1]["t"] * 1e9)
+    assert summary.chunk_indexes and all(c.compression == "zstd" for c in summary.chunk_indexes)
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_mcap_state_messages_hold_the_samples(recordings, command) -> None:
+    run = recordings[command]
+    rows = csv_rows(run.csv)
+    column = CHECKED_SERIES[command]
+    with run.mcap.open("rb") as f:
+        messages = list(make_reader(f).iter_messages(topics=["/ode/state"]))
+    assert messages
+    for _, _, message in messages:
+        state = json.loads(message.data)
+        row = rows[state["step"]]
+        assert state["t"] == row["t"]
+        assert message.log_time == round(row["t"] * 1e9)
+        assert state["state"][column] == row[column]
+
+
+def test_sigint_halfway_leaves_recordings_the_readers_accept(interrupted: Recorded) -> None:
+    assert interrupted.returncode == 1, interrupted.stderr
+    assert "interrupted" in interrupted.stderr
+    assert rerun_cli("rrd", "verify", str(interrupted.rrd)).returncode == 0
+    assert rerun_cli("mcap", "check", str(interrupted.mcap)).returncode == 0
+    summary, _ = summary_of(interrupted.mcap)
+    end = summary.statistics.message_end_time * 1e-9
+    assert 0 < end < 100000
+    (recording,) = RrdReader(interrupted.rrd).recordings()
+    assert recording.recording_id == "whirl-omega9"
+    leftovers = [p.name for p in interrupted.rrd.parent.iterdir() if "partial" in p.name]
+    assert leftovers == []
