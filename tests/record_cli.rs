@@ -53,7 +53,14 @@ fn every_command_records_to_recordings_command_case_by_default() {
 fn rrd_and_mcap_flags_choose_paths_and_no_record_writes_none() {
     let dir = tempfile::tempdir().unwrap();
     let status = bin("whirl")
-        .args(["--t-end", "0.5", "--rrd", "a/run.rrd", "--mcap", "b/run.mcap"])
+        .args([
+            "--t-end",
+            "0.5",
+            "--rrd",
+            "a/run.rrd",
+            "--mcap",
+            "b/run.mcap",
+        ])
         .current_dir(dir.path())
         .status()
         .unwrap();
@@ -77,14 +84,22 @@ fn unwritable_recording_path_is_bad_input_before_the_run() {
     let dir = tempfile::tempdir().unwrap();
     for flag in ["--rrd", "--mcap"] {
         let output = bin("whirl")
-            .args([flag, "/proc/webdyn-no-such-dir/run.file", "--csv", "run.csv"])
+            .args([
+                flag,
+                "/proc/webdyn-no-such-dir/run.file",
+                "--csv",
+                "run.csv",
+            ])
             .current_dir(dir.path())
             .output()
             .unwrap();
         assert_eq!(output.status.code(), Some(2), "{flag}");
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.contains(flag), "{stderr}");
-        assert!(!dir.path().join("run.csv").exists(), "the run must not start");
+        assert!(
+            !dir.path().join("run.csv").exists(),
+            "the run must not start"
+        );
     }
     let output = bin("whirl")
         .args(["--log-hz", "0", "--no-record"])
@@ -101,7 +116,14 @@ fn sigint_halfway_leaves_finalized_recordings_and_exit_1() {
     let (rrd, mcap_path) = (dir.path().join("i.rrd"), dir.path().join("i.mcap"));
     let t_end = 100_000.0;
     let child = bin("whirl")
-        .args(["--t-end", &t_end.to_string(), "--sample-dt", "0.5", "--log-hz", "2"])
+        .args([
+            "--t-end",
+            &t_end.to_string(),
+            "--sample-dt",
+            "0.5",
+            "--log-hz",
+            "2",
+        ])
         .arg("--rrd")
         .arg(&rrd)
         .arg("--mcap")

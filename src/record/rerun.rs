@@ -108,19 +108,29 @@ pub fn write<S: Sample>(
         .map_err(rerun_error)?;
     rec.set_log_time_enabled(false);
     rec.set_log_tick_enabled(false);
-    log_run(&rec, run, log_hz).map_err(rerun_error)?;
-    rec.flush_blocking().map_err(rerun_error)?;
+    let logged = log_run(&rec, run, log_hz).map_err(rerun_error);
+    // A live viewer that cannot be reached fails the flush (after the gRPC sink's 5 s
+    // connection timeout); the file is finalized and kept all the same.
+    let flushed = rec.flush_blocking().map_err(rerun_error);
     // Dropping the only handle joins the sinks' threads: the file sink writes its footer
     // and closes the file before we rename it.
     drop(rec);
+    logged?;
     if let Some(file) = file {
         let target = file.target().to_path_buf();
         file.commit().map_err(|source| RecordError::Io {
-            path: target,
+            path: target.clone(),
             source,
         })?;
+        flushed.map_err(|e| {
+            RecordError::Rerun(format!(
+                "live viewer: {e} ({} was written)",
+                target.display()
+            ))
+        })?;
+        return Ok(());
     }
-    Ok(())
+    flushed
 }
 
 /// The default layout: the 3D scene beside the plots of the drawn solver.
