@@ -104,7 +104,7 @@ fn whirl_rrd_holds_the_scene_plots_and_the_trajectory_values() {
     }
     let body_frames = chunks
         .iter()
-        .filter(|c| c.entity_path().to_string() == "/world/ode/body")
+        .filter(|c| c.entity_path().to_string() == "/world/ode/body" && !c.is_static())
         .map(|c| c.num_rows())
         .sum::<usize>();
     assert_eq!(body_frames, logged.len());

@@ -223,19 +223,21 @@ fn log_run<S: Sample>(
     }
     if let Some(error) = run.position_error() {
         let kept: Vec<usize> = logged_indices(error.len(), primary.sample_dt, log_hz);
-        let times = kept.iter().map(|&i| primary.samples[error[i].0].time());
         rec.log_static(
             "plots/error/position",
             &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
         )?;
-        rec.send_columns(
-            "plots/error/position",
-            [
-                TimeColumn::new_sequence("step", kept.iter().map(|&i| error[i].0 as i64)),
-                TimeColumn::new_duration_secs("sim_time", times),
-            ],
-            Scalars::new(kept.iter().map(|&i| error[i].1)).columns_of_unit_batches()?,
-        )?;
+        for block in kept.chunks(ROWS_PER_CHUNK) {
+            let times = block.iter().map(|&i| primary.samples[error[i].0].time());
+            rec.send_columns(
+                "plots/error/position",
+                [
+                    TimeColumn::new_sequence("step", block.iter().map(|&i| error[i].0 as i64)),
+                    TimeColumn::new_duration_secs("sim_time", times),
+                ],
+                Scalars::new(block.iter().map(|&i| error[i].1)).columns_of_unit_batches()?,
+            )?;
+        }
     }
     Ok(())
 }
@@ -304,16 +306,27 @@ fn log_series<S: Sample>(
             path.as_str(),
             &SeriesLines::new().with_names([format!("{label} ({solver})")]),
         )?;
-        rec.send_columns(
-            path.as_str(),
-            time_columns(trajectory, indices),
-            Scalars::new(rows.iter().map(|r| r[c])).columns_of_unit_batches()?,
-        )?;
+        for start in (0..indices.len()).step_by(ROWS_PER_CHUNK) {
+            let end = (start + ROWS_PER_CHUNK).min(indices.len());
+            rec.send_columns(
+                path.as_str(),
+                time_columns(trajectory, &indices[start..end]),
+                Scalars::new(rows[start..end].iter().map(|r| r[c])).columns_of_unit_batches()?,
+            )?;
+        }
     }
     Ok(())
 }
 
-/// The 3D drawing, one row per logged sample.
+/// Rows per `send_columns` call. Reading cost grows faster than linearly with a chunk's
+/// rows: one chunk per entity for a long run made `rerun rrd verify` take 8.5 min
+/// (77 000 rows); for the default whirl, 512-row chunks verify in 1.5 s, 128-row ones in
+/// 0.4 s at +30 % file size.
+const ROWS_PER_CHUNK: usize = 128;
+
+/// The 3D drawing, one row per logged sample, sent as columns: a row at a time through
+/// `log` cost ~40 µs per sample (the batcher and per-row serialisation), columns a few.
+/// Colours and radii that never change are static.
 fn log_scene<S: Sample>(
     rec: &RecordingStream,
     run: &RecordedRun<S>,
@@ -321,69 +334,130 @@ fn log_scene<S: Sample>(
     indices: &[usize],
     max_tension: f64,
 ) -> Result<(), ::rerun::RecordingStreamError> {
+    for start in (0..indices.len()).step_by(ROWS_PER_CHUNK) {
+        let end = (start + ROWS_PER_CHUNK).min(indices.len());
+        log_scene_rows(rec, run, trajectory, indices, start..end, max_tension)?;
+    }
+    Ok(())
+}
+
+/// Rows `rows` of `indices` of the 3D drawing.
+fn log_scene_rows<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    trajectory: &Trajectory<S>,
+    all: &[usize],
+    rows: std::ops::Range<usize>,
+    max_tension: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
     let solver = trajectory.solver.name();
     let ghost = run.is_ghost(trajectory.solver);
-    let fixed = run.view.fixed();
-    let radius = fixed.body_radius as f32;
-    let body_color = if ghost { GHOST_COLOR } else { BODY_COLOR };
+    let tint = |c: [u8; 4]| if ghost { GHOST_COLOR } else { c };
+    let radius = run.view.fixed().body_radius as f32;
     let base = format!("world/{solver}");
+    let first_row = rows.start;
+    let indices = &all[rows];
+    let mut body = Vec::with_capacity(indices.len());
+    let (mut legs, mut leg_counts) = (Vec::new(), Vec::new());
+    let (mut strands, mut strand_colors, mut strand_radii, mut strand_counts) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut pivots, mut pivot_rows) = (Vec::new(), Vec::new());
+    let mut trails = Vec::with_capacity(indices.len());
     for (i, &k) in indices.iter().enumerate() {
-        let sample = &trajectory.samples[k];
-        rec.set_time_sequence("step", k as i64);
-        rec.set_duration_secs("sim_time", sample.time());
-        let pose = run.view.pose(sample);
-        rec.log(
-            format!("{base}/body"),
-            &Points3D::new([f32x3(pose.body)])
-                .with_radii([radius])
-                .with_colors([body_color]),
-        )?;
-        if !pose.legs.is_empty() {
-            rec.log(
-                format!("{base}/legs"),
-                &LineStrips3D::new(pose.legs.iter().map(|l| [f32x3(l[0]), f32x3(l[1])]))
-                    .with_radii([0.15 * radius])
-                    .with_colors([if ghost { GHOST_COLOR } else { LEG_COLOR }]),
-            )?;
-        }
-        if !pose.strands.is_empty() {
-            rec.log(
-                format!("{base}/strands"),
-                &LineStrips3D::new(pose.strands.iter().map(|s| [f32x3(s.anchor), f32x3(s.end)]))
-                    .with_radii(pose.strands.iter().map(|s| {
-                        if s.tension > 0.0 {
-                            0.12 * radius
-                        } else {
-                            0.06 * radius
-                        }
-                    }))
-                    .with_colors(pose.strands.iter().map(|s| {
-                        if ghost {
-                            GHOST_COLOR
-                        } else {
-                            tension_color(s.tension, max_tension)
-                        }
-                    })),
-            )?;
+        let i = first_row + i;
+        let pose = run.view.pose(&trajectory.samples[k]);
+        body.push(f32x3(pose.body));
+        leg_counts.push(pose.legs.len());
+        legs.extend(pose.legs.iter().map(|l| vec![f32x3(l[0]), f32x3(l[1])]));
+        strand_counts.push(pose.strands.len());
+        for strand in &pose.strands {
+            strands.push(vec![f32x3(strand.anchor), f32x3(strand.end)]);
+            strand_colors.push(tint(tension_color(strand.tension, max_tension)));
+            // Slack strands thinner as well as grey.
+            strand_radii.push(if strand.tension > 0.0 { 0.12 } else { 0.06 } * radius);
         }
         if let Some(pivot) = pose.pivot {
-            rec.log(
-                format!("{base}/pivot"),
-                &Points3D::new([f32x3(pivot)])
-                    .with_radii([0.5 * radius])
-                    .with_colors([PIVOT_COLOR]),
-            )?;
+            pivots.push(f32x3(pivot));
+            pivot_rows.push(k);
         }
-        rec.log(
-            format!("{base}/trail"),
-            &LineStrips3D::new([trail(trajectory, indices, i)
+        trails.push(
+            trail(trajectory, all, i)
                 .into_iter()
                 .map(f32x3)
-                .collect::<Vec<_>>()])
-            .with_radii([0.1 * radius])
-            .with_colors([if ghost { GHOST_COLOR } else { TRAIL_COLOR }]),
+                .collect::<Vec<_>>(),
+        );
+    }
+
+    let body_path = format!("{base}/body");
+    rec.log_static(
+        body_path.as_str(),
+        &Points3D::update_fields()
+            .with_radii([radius])
+            .with_colors([tint(BODY_COLOR)]),
+    )?;
+    rec.send_columns(
+        body_path.as_str(),
+        time_columns(trajectory, indices),
+        Points3D::update_fields()
+            .with_positions(body)
+            .columns_of_unit_batches()?,
+    )?;
+    if !legs.is_empty() {
+        let path = format!("{base}/legs");
+        rec.log_static(
+            path.as_str(),
+            &LineStrips3D::update_fields()
+                .with_radii([0.15 * radius])
+                .with_colors([tint(LEG_COLOR)]),
+        )?;
+        rec.send_columns(
+            path.as_str(),
+            time_columns(trajectory, indices),
+            LineStrips3D::update_fields()
+                .with_strips(legs)
+                .columns(leg_counts)?,
         )?;
     }
+    if !strands.is_empty() {
+        rec.send_columns(
+            format!("{base}/strands"),
+            time_columns(trajectory, indices),
+            LineStrips3D::new(strands)
+                .with_colors(strand_colors)
+                .with_radii(strand_radii)
+                .columns(strand_counts)?,
+        )?;
+    }
+    if !pivots.is_empty() {
+        let path = format!("{base}/pivot");
+        rec.log_static(
+            path.as_str(),
+            &Points3D::update_fields()
+                .with_radii([0.5 * radius])
+                .with_colors([PIVOT_COLOR]),
+        )?;
+        rec.send_columns(
+            path.as_str(),
+            time_columns(trajectory, &pivot_rows),
+            Points3D::update_fields()
+                .with_positions(pivots)
+                .columns_of_unit_batches()?,
+        )?;
+    }
+    let path = format!("{base}/trail");
+    rec.log_static(
+        path.as_str(),
+        &LineStrips3D::update_fields()
+            .with_radii([0.1 * radius])
+            .with_colors([tint(TRAIL_COLOR)]),
+    )?;
+    rec.send_columns(
+        path.as_str(),
+        time_columns(trajectory, indices),
+        LineStrips3D::update_fields()
+            .with_strips(trails)
+            .columns_of_unit_batches()?,
+    )?;
     Ok(())
 }
 

@@ -86,7 +86,7 @@ def interrupted(tmp_path_factory: pytest.TempPathFactory) -> Recorded:
     process = subprocess.Popen(
         [
             str(binary("whirl")),
-            "--t-end", "100000", "--sample-dt", "0.5", "--log-hz", "2",
+            "--t-end", "100000", "--sample-dt", "0.5", "--log-hz", "0.5",
             "--rrd", str(rrd), "--mcap", str(mcap),
         ],
         stdout=subprocess.DEVNULL,
