@@ -194,3 +194,29 @@ fn shake_and_vibrate_rrds_hold_strands_and_tensions() {
     let s = &trajectory.samples[0];
     assert_eq!(tension[0].1, web.tension(0, s.x, s.y));
 }
+
+#[test]
+fn failed_run_leaves_a_finalized_rrd_up_to_the_failure() {
+    let scene = whirl_scene(2.0);
+    let mut trajectory = whirl_run(&scene, scene.run.rtol);
+    trajectory.samples.truncate(700);
+    let t_fail = trajectory.samples.last().unwrap().t;
+    trajectory.end = webdyn::trajectory::RunEnd::Failed {
+        t: t_fail,
+        reason: "the state became non-finite".into(),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("failed.rrd");
+    rrd::write(
+        Some(&path),
+        &Live::None,
+        &RecordedRun::ode(&scene, &trajectory),
+        100.0,
+    )
+    .unwrap();
+    let chunks = read_chunks(&path);
+    let theta = scalars(&chunks, "/plots/ode/state/theta");
+    assert_eq!(theta.last().unwrap().0 as u64, nanos(t_fail));
+    assert!(entity_paths(&chunks).contains("/run/ode/end"));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}

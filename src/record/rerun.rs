@@ -141,7 +141,12 @@ fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
             .with_origin(format!("/plots/{primary}/state"))
             .into(),
         TimeSeriesView::new("energy / first integral")
-            .with_contents(["/plots/*/energy", "/plots/*/jacobi"].map(String::from))
+            // Explicit paths: entity path filters have no `*` for one level.
+            .with_contents(
+                ["ode", "engine"]
+                    .iter()
+                    .flat_map(|s| [format!("/plots/{s}/energy"), format!("/plots/{s}/jacobi")]),
+            )
             .into(),
     ];
     if run
