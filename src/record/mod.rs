@@ -118,8 +118,9 @@ impl AtomicPath {
         &self.target
     }
 
-    /// Rename the finished file into place.
+    /// Sync the finished file (as [`AtomicFile::commit`] does) and rename it into place.
     pub fn commit(mut self) -> io::Result<()> {
+        File::open(&self.temporary)?.sync_all()?;
         fs::rename(&self.temporary, &self.target)?;
         self.committed = true;
         Ok(())
@@ -175,15 +176,18 @@ impl<'a, S: Sample> RecordedRun<'a, S> {
     }
 
     /// |engine − ODE| of the body position at the samples both have, m, with the sample
-    /// index; `None` without an engine trajectory.
+    /// index; `None` without an engine trajectory. Both solvers sample at k · sample_dt;
+    /// pairs whose times differ (another `sample_dt`) are left out rather than compared.
     pub fn position_error(&self) -> Option<Vec<(usize, f64)>> {
         let engine = self.engine?;
+        let tolerance = 1e-6 * engine.sample_dt.min(self.ode.sample_dt);
         Some(
             engine
                 .samples
                 .iter()
                 .zip(&self.ode.samples)
                 .enumerate()
+                .filter(|(_, (e, o))| (e.time() - o.time()).abs() <= tolerance)
                 .map(|(k, (e, o))| {
                     let (a, b) = (e.position(), o.position());
                     let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -355,4 +359,55 @@ pub fn record<S: Sample>(run: &RecordedRun<S>, options: &RecordOptions) -> Resul
         rerun::write(options.rrd.as_deref(), &options.live, run, options.log_hz)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trajectory::{RunEnd, VibrateSample};
+
+    #[test]
+    fn logged_indices_thin_to_the_rate_and_keep_the_last_sample() {
+        // 1 kHz samples logged at 200 Hz: every 5th, plus the last.
+        assert_eq!(logged_indices(12, 1e-3, 200.0), [0, 5, 10, 11]);
+        assert_eq!(logged_indices(11, 1e-3, 200.0), [0, 5, 10]);
+        // A rate above the sample rate logs every sample.
+        assert_eq!(logged_indices(3, 1e-3, 1e6), [0, 1, 2]);
+        assert!(logged_indices(0, 1e-3, 200.0).is_empty());
+    }
+
+    #[test]
+    fn slack_strands_are_grey_and_taut_ones_redden_with_tension() {
+        assert_eq!(tension_color(0.0, 1.0), SLACK_COLOR);
+        let (low, high) = (tension_color(0.1, 1.0), tension_color(1.0, 1.0));
+        assert!(low[1] > high[1], "less green at higher tension");
+        assert_eq!(high, [255, 0, 0, 255]);
+    }
+
+    #[test]
+    fn trail_covers_the_last_second_oldest_first() {
+        let samples: Vec<VibrateSample> = (0..3001)
+            .map(|k| VibrateSample {
+                t: k as f64 * 1e-3,
+                x: k as f64,
+                y: 0.0,
+                vx: 0.0,
+                vy: 0.0,
+                taut: 0.0,
+            })
+            .collect();
+        let trajectory = Trajectory {
+            solver: Solver::Ode,
+            sample_dt: 1e-3,
+            samples,
+            end: RunEnd::Completed,
+        };
+        let indices = logged_indices(3001, 1e-3, 200.0);
+        let last = indices.len() - 1;
+        let path = trail(&trajectory, &indices, last);
+        assert!(path.len() <= TRAIL_POINTS);
+        assert_eq!(path.last().unwrap()[0], 3000.0, "ends at the body");
+        assert!(path[0][0] >= 2000.0, "starts within the last second");
+        assert!(path.windows(2).all(|w| w[0][0] < w[1][0]));
+    }
 }
