@@ -83,19 +83,27 @@ pub fn write<S: Sample>(
             FileSink::new(file.temporary()).map_err(rerun_error)?,
         ));
     }
-    match live {
-        Live::None => {}
-        Live::Spawn => {
-            let info = ::rerun::spawn(&::rerun::SpawnOptions::default()).map_err(rerun_error)?;
-            sinks.push(Box::new(grpc_sink(&format!(
-                "rerun+http://127.0.0.1:{}/proxy",
-                info.port
-            ))?));
+    // A viewer that cannot be spawned must not cost the file: record without it and
+    // report it at the end.
+    let live_sink = match live {
+        Live::None => Ok(None),
+        Live::Spawn => ::rerun::spawn(&::rerun::SpawnOptions::default())
+            .map_err(rerun_error)
+            .and_then(|info| {
+                grpc_sink(&format!("rerun+http://127.0.0.1:{}/proxy", info.port)).map(Some)
+            }),
+        Live::Connect(url) => grpc_sink(url).map(Some),
+    };
+    let live_error = match live_sink {
+        Ok(Some(sink)) => {
+            sinks.push(Box::new(sink));
+            None
         }
-        Live::Connect(url) => sinks.push(Box::new(grpc_sink(url)?)),
-    }
+        Ok(None) => None,
+        Err(e) => Some(e),
+    };
     if sinks.is_empty() {
-        return Ok(());
+        return live_error.map_or(Ok(()), Err);
     }
     let rec = RecordingStreamBuilder::new(APPLICATION_ID)
         .recording_id(run.stem())
@@ -112,6 +120,10 @@ pub fn write<S: Sample>(
     // A live viewer that cannot be reached fails the flush (after the gRPC sink's 5 s
     // connection timeout); the file is finalized and kept all the same.
     let flushed = rec.flush_blocking().map_err(rerun_error);
+    let flushed = match live_error {
+        Some(e) => Err(e),
+        None => flushed,
+    };
     // Dropping the only handle joins the sinks' threads: the file sink writes its footer
     // and closes the file before we rename it.
     drop(rec);
