@@ -168,3 +168,38 @@ def test_sigint_halfway_leaves_recordings_the_readers_accept(interrupted: Record
     assert recording.recording_id == "whirl-omega9"
     leftovers = [p.name for p in interrupted.rrd.parent.iterdir() if "partial" in p.name]
     assert leftovers == []
+
+
+def strict(schema):
+    """The schema with every object closed: a message field the schema does not declare
+    fails validation (the schemas themselves leave objects open, as Foxglove's do)."""
+    if isinstance(schema, dict):
+        schema = {k: strict(v) for k, v in schema.items()}
+        if schema.get("type") == "object":
+            schema["additionalProperties"] = False
+            schema["required"] = list(schema.get("properties", {}))
+        return schema
+    if isinstance(schema, list):
+        return [strict(v) for v in schema]
+    return schema
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_mcap_messages_conform_to_their_json_schemas(recordings, command) -> None:
+    import jsonschema
+
+    with recordings[command].mcap.open("rb") as f:
+        reader = make_reader(f)
+        validators = {}
+        checked = {}
+        for schema, channel, message in reader.iter_messages():
+            if channel.topic not in validators:
+                validators[channel.topic] = jsonschema.Draft202012Validator(
+                    strict(json.loads(schema.data))
+                )
+                checked[channel.topic] = 0
+            # The first 20 messages of each channel (the rest have the same shape).
+            if checked[channel.topic] < 20:
+                validators[channel.topic].validate(json.loads(message.data))
+                checked[channel.topic] += 1
+    assert set(checked) == {"/scene/fixed", "/scene/ode", "/tf", "/ode/state"}
