@@ -106,7 +106,8 @@ pub fn write<S: Sample>(
         return live_error.map_or(Ok(()), Err);
     }
     let rec = RecordingStreamBuilder::new(APPLICATION_ID)
-        .recording_id(run.stem())
+        // The id stays random (Rerun's default): two runs of one scene opened together
+        // must stay two recordings. An explicit id would also suppress the name.
         .recording_name(run.stem())
         // Explicit: the RERUN=off environment variable must not silently empty a file
         // the user asked for.

@@ -37,6 +37,11 @@ def csv_rows(path: Path) -> list[dict[str, float]]:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
+def recording_name(chunks) -> str:
+    (info,) = [c for c in chunks if c.entity_path == "/__properties"]
+    return info.to_record_batch().column("RecordingInfo:name").to_pylist()[0][0]
+
+
 def test_rerun_cli_is_the_crates_version() -> None:
     result = rerun_cli("--version")
     assert result.returncode == 0
@@ -66,10 +71,12 @@ def test_rrd_contents_match_the_run(recordings, command) -> None:
     reader = RrdReader(run.rrd)
     (recording,) = reader.recordings()
     assert recording.application_id == "webdyn"
-    assert recording.recording_id == RUNS[command]
     assert reader.blueprints(), "a default blueprint is stored with the recording"
 
     chunks = reader.stream(store=recording).to_chunks()
+    assert recording_name(chunks) == RUNS[command]
+    (scene,) = [c for c in chunks if c.entity_path == "/__properties/scene"]
+    assert scene.to_record_batch().column("command").to_pylist() == [[command]]
     paths = {c.entity_path for c in chunks}
     for entity in COMMON_ENTITIES + ENTITIES[command]:
         assert entity in paths, f"{entity} missing from {sorted(paths)}"
@@ -164,8 +171,9 @@ def test_sigint_halfway_leaves_recordings_the_readers_accept(interrupted: Record
     summary, _ = summary_of(interrupted.mcap)
     end = summary.statistics.message_end_time * 1e-9
     assert 0 < end < 100000
-    (recording,) = RrdReader(interrupted.rrd).recordings()
-    assert recording.recording_id == "whirl-omega9"
+    reader = RrdReader(interrupted.rrd)
+    (recording,) = reader.recordings()
+    assert recording_name(reader.stream(store=recording).to_chunks()) == "whirl-omega9"
     leftovers = [p.name for p in interrupted.rrd.parent.iterdir() if "partial" in p.name]
     assert leftovers == []
 
