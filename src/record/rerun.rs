@@ -290,6 +290,10 @@ fn log_parameters<S: Sample>(
             }
         }
     }
+    markdown.push_str(&format!(
+        "\nStrand tensions are in {}; the world frame is in metres, z up.\n",
+        view.fixed().tension_unit
+    ));
     rec.send_property("scene", &properties)?;
     rec.log_static("parameters", &TextDocument::from_markdown(markdown))
 }
