@@ -11,6 +11,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod engine;
+pub mod interrupt;
 pub mod model;
 pub mod ode;
 pub mod record;

@@ -45,7 +45,7 @@ pub fn scene(args: &ShakeArgs) -> Result<ShakeScene, CliError> {
 /// Run the `shake` command: the ODE, the engine or both, then summary and CSV.
 pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
-    args.common.check_outputs()?;
+    args.common.check_outputs(&scene)?;
     let ode = args.common.runs_ode().then(|| {
         shake::solve(
             &scene.params,
@@ -122,6 +122,12 @@ pub fn run(args: ShakeArgs) -> Result<(), CliError> {
     for run in [&ode, &engine].into_iter().flatten() {
         super::write_csv(&args.common, &run.trajectory)?;
     }
+    super::write_recordings(
+        &args.common,
+        &scene,
+        ode.as_ref().map(|r| &r.trajectory),
+        engine.as_ref().map(|r| &r.trajectory),
+    )?;
     for run in [&ode, &engine].into_iter().flatten() {
         super::failure(&run.trajectory)?;
     }

@@ -90,7 +90,7 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
             "--solver engine: the continuum web (--strings inf, eq. 23) is a closed-form force with no strands to simulate; it is ODE-only (use --solver ode, or a finite --strings N)".into(),
         ));
     }
-    args.common.check_outputs()?;
+    args.common.check_outputs(&scene)?;
     let ode = args.common.runs_ode().then(|| {
         vibrate::solve(
             &scene.web,
@@ -143,6 +143,7 @@ pub fn run(args: VibrateArgs) -> Result<(), CliError> {
     for t in [&ode, &engine].into_iter().flatten() {
         super::write_csv(&args.common, t)?;
     }
+    super::write_recordings(&args.common, &scene, ode.as_ref(), engine.as_ref())?;
     for t in [&ode, &engine].into_iter().flatten() {
         super::failure(t)?;
     }

@@ -47,7 +47,7 @@ pub fn scene(args: &WhirlArgs) -> Result<WhirlScene, CliError> {
 /// Run the `whirl` command: the ODE, the engine or both, then summary and CSV.
 pub fn run(args: WhirlArgs) -> Result<(), CliError> {
     let scene = scene(&args)?;
-    args.common.check_outputs()?;
+    args.common.check_outputs(&scene)?;
     let ode = args.common.runs_ode().then(|| {
         whirl::solve(
             &scene.params,
@@ -124,6 +124,7 @@ pub fn run(args: WhirlArgs) -> Result<(), CliError> {
     for t in trajectories.into_iter().flatten() {
         super::write_csv(&args.common, t)?;
     }
+    super::write_recordings(&args.common, &scene, trajectories[0], trajectories[1])?;
     for t in trajectories.into_iter().flatten() {
         super::failure(t)?;
     }

@@ -1,0 +1,508 @@
+//! A run as a Rerun recording (.rrd, and/or streamed to a live viewer).
+//!
+//! Entities (docs/recordings.md has the full table):
+//! - `world` — the 3D scene, z up: `world/web/anchors`, `world/pivot_circle`, `world/hoop`
+//!   (static), and per solver `world/<solver>/{body,legs,strands,trail,pivot}`;
+//! - `plots/<solver>/state/<column>`, `plots/<solver>/{energy|jacobi}`,
+//!   `plots/<solver>/tension/<strand>`, `plots/error/position` — time series;
+//! - `parameters` — the scene as a markdown table; `run/end` — how the run ended.
+//!
+//! Timelines: `sim_time` (the sample's simulated time, s) and `step` (the sample index).
+//! The wall-clock `log_time`/`log_tick` timelines are switched off so a recording's times
+//! are the simulation's alone.
+
+use super::view::ParameterValue;
+use super::{
+    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, RecordError, RecordedRun, TRAIL_COLOR,
+    logged_indices, series_names, series_values, tension_color, trail,
+};
+use crate::record::AtomicPath;
+use crate::trajectory::{RunEnd, Sample, Trajectory};
+use ::rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TimeSeriesView, Vertical};
+use ::rerun::sink::{FileSink, GrpcSink, LogSink};
+use ::rerun::{
+    AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars,
+    SeriesLines, TextDocument, TextLog, TimeColumn, ViewCoordinates,
+};
+use std::f64::consts::TAU;
+use std::path::Path;
+
+/// The Rerun application id of every webdyn recording.
+pub const APPLICATION_ID: &str = "webdyn";
+
+/// Streaming to a live viewer besides (or instead of) the file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Live {
+    /// No live viewer.
+    None,
+    /// Spawn a `rerun` viewer (from PATH) and stream to it (`--spawn`).
+    Spawn,
+    /// Stream to a running viewer at this URL (`--connect [URL]`), e.g.
+    /// `rerun+http://127.0.0.1:9876/proxy`.
+    Connect(String),
+}
+
+/// The URL `--connect` uses without a value, as in Rerun's own examples.
+pub fn default_connect_url() -> String {
+    format!(
+        "rerun+http://127.0.0.1:{}/proxy",
+        ::rerun::DEFAULT_SERVER_PORT
+    )
+}
+
+fn rerun_error(e: impl std::fmt::Display) -> RecordError {
+    RecordError::Rerun(e.to_string())
+}
+
+fn grpc_sink(url: &str) -> Result<GrpcSink, RecordError> {
+    let uri: ::rerun::external::re_uri::ProxyUri = url
+        .parse()
+        .map_err(|e| RecordError::Rerun(format!("{url}: not a Rerun proxy URL: {e}")))?;
+    Ok(GrpcSink::new(uri))
+}
+
+/// Record `run` to the .rrd at `path` (if any) and to the live viewer `live` asks for.
+/// The file is written under a temporary name and renamed once the SDK has flushed and
+/// closed it (footer included), so a reader never sees a half-written .rrd.
+pub fn write<S: Sample>(
+    path: Option<&Path>,
+    live: &Live,
+    run: &RecordedRun<S>,
+    log_hz: f64,
+) -> Result<(), RecordError> {
+    let file = match path {
+        Some(p) => Some(AtomicPath::new(p).map_err(|source| RecordError::Io {
+            path: p.to_path_buf(),
+            source,
+        })?),
+        None => None,
+    };
+    let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
+    if let Some(file) = &file {
+        sinks.push(Box::new(
+            FileSink::new(file.temporary()).map_err(rerun_error)?,
+        ));
+    }
+    // A viewer that cannot be spawned must not cost the file: record without it and
+    // report it at the end.
+    let live_sink = match live {
+        Live::None => Ok(None),
+        Live::Spawn => ::rerun::spawn(&::rerun::SpawnOptions::default())
+            .map_err(rerun_error)
+            .and_then(|info| {
+                grpc_sink(&format!("rerun+http://127.0.0.1:{}/proxy", info.port)).map(Some)
+            }),
+        Live::Connect(url) => grpc_sink(url).map(Some),
+    };
+    let live_error = match live_sink {
+        Ok(Some(sink)) => {
+            sinks.push(Box::new(sink));
+            None
+        }
+        Ok(None) => None,
+        Err(e) => Some(e),
+    };
+    if sinks.is_empty() {
+        return live_error.map_or(Ok(()), Err);
+    }
+    let rec = RecordingStreamBuilder::new(APPLICATION_ID)
+        // The id stays random (Rerun's default): two runs of one scene opened together
+        // must stay two recordings. An explicit id would also suppress the name.
+        .recording_name(run.stem())
+        // Explicit: the RERUN=off environment variable must not silently empty a file
+        // the user asked for.
+        .enabled(true)
+        .with_default_blueprint(blueprint(run))
+        .set_sinks(sinks)
+        .map_err(rerun_error)?;
+    rec.set_log_time_enabled(false);
+    rec.set_log_tick_enabled(false);
+    let logged = log_run(&rec, run, log_hz).map_err(rerun_error);
+    // A live viewer that cannot be reached fails the flush (after the gRPC sink's 5 s
+    // connection timeout); the file is finalized and kept all the same.
+    let flushed = rec.flush_blocking().map_err(rerun_error);
+    let flushed = match live_error {
+        Some(e) => Err(e),
+        None => flushed,
+    };
+    // Dropping the only handle joins the sinks' threads: the file sink writes its footer
+    // and closes the file before we rename it.
+    drop(rec);
+    logged?;
+    if let Some(file) = file {
+        let target = file.target().to_path_buf();
+        file.commit().map_err(|source| RecordError::Io {
+            path: target.clone(),
+            source,
+        })?;
+        flushed.map_err(|e| {
+            RecordError::Rerun(format!(
+                "live viewer: {e} ({} was written)",
+                target.display()
+            ))
+        })?;
+        return Ok(());
+    }
+    flushed
+}
+
+/// The default layout: the 3D scene beside the plots of the drawn solver.
+fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
+    let primary = run.primary().solver.name();
+    let mut plots = vec![
+        TimeSeriesView::new("state")
+            .with_origin(format!("/plots/{primary}/state"))
+            .into(),
+        TimeSeriesView::new("energy / first integral")
+            // Explicit paths: entity path filters have no `*` for one level.
+            .with_contents(
+                ["ode", "engine"]
+                    .iter()
+                    .flat_map(|s| [format!("/plots/{s}/energy"), format!("/plots/{s}/jacobi")]),
+            )
+            .into(),
+    ];
+    if run
+        .view
+        .series_names()
+        .iter()
+        .any(|n| n.starts_with("tension/"))
+    {
+        plots.push(
+            TimeSeriesView::new("strand tension")
+                .with_origin(format!("/plots/{primary}/tension"))
+                .into(),
+        );
+    }
+    if run.engine.is_some() {
+        plots.push(
+            TimeSeriesView::new("engine − ODE position error")
+                .with_origin("/plots/error")
+                .into(),
+        );
+    }
+    Blueprint::new(Horizontal::new([
+        Spatial3DView::new("scene").with_origin("/world").into(),
+        Vertical::new(plots).into(),
+    ]))
+}
+
+fn f32x3(p: [f64; 3]) -> [f32; 3] {
+    [p[0] as f32, p[1] as f32, p[2] as f32]
+}
+
+fn circle_points(centre: [f64; 3], radius: f64) -> Vec<[f32; 3]> {
+    (0..=96)
+        .map(|i| {
+            let a = TAU * i as f64 / 96.0;
+            f32x3([
+                centre[0] + radius * a.cos(),
+                centre[1] + radius * a.sin(),
+                centre[2],
+            ])
+        })
+        .collect()
+}
+
+fn log_run<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    log_hz: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let view = run.view;
+    let fixed = view.fixed();
+    rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    if !fixed.anchors.is_empty() {
+        rec.log_static(
+            "world/web/anchors",
+            &Points3D::new(fixed.anchors.iter().map(|a| f32x3(*a)))
+                .with_radii([(0.4 * fixed.body_radius) as f32])
+                .with_colors([[90, 90, 90, 255]]),
+        )?;
+    }
+    for circle in &fixed.circles {
+        rec.log_static(
+            format!("world/{}", circle.name),
+            &LineStrips3D::new([circle_points(circle.centre, circle.radius)])
+                .with_radii([(0.1 * fixed.body_radius) as f32])
+                .with_colors([PIVOT_COLOR]),
+        )?;
+    }
+    log_parameters(rec, run)?;
+
+    let primary = run.primary();
+    let indices = logged_indices(primary.samples.len(), primary.sample_dt, log_hz);
+    let max_tension = run.max_tension(&indices);
+    for trajectory in run.trajectories() {
+        let indices = logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz);
+        log_series(rec, run, trajectory, &indices)?;
+        log_scene(rec, run, trajectory, &indices, max_tension)?;
+        log_end(rec, trajectory)?;
+    }
+    if let Some(error) = run.position_error() {
+        let kept: Vec<usize> = logged_indices(error.len(), primary.sample_dt, log_hz);
+        rec.log_static(
+            "plots/error/position",
+            &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
+        )?;
+        for block in kept.chunks(ROWS_PER_CHUNK) {
+            let times = block.iter().map(|&i| primary.samples[error[i].0].time());
+            rec.send_columns(
+                "plots/error/position",
+                [
+                    TimeColumn::new_sequence("step", block.iter().map(|&i| error[i].0 as i64)),
+                    TimeColumn::new_duration_secs("sim_time", times),
+                ],
+                Scalars::new(block.iter().map(|&i| error[i].1)).columns_of_unit_batches()?,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn log_parameters<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let view = run.view;
+    let parameters = view.parameters();
+    let mut markdown = format!(
+        "# {} {}\n\n| parameter | value | unit |\n| --- | --- | --- |\n",
+        view.command(),
+        view.case()
+    );
+    let mut properties = AnyValues::default()
+        .with_component::<::rerun::components::Text>("command", [view.command()])
+        .with_component::<::rerun::components::Text>("case", [view.case()]);
+    for p in &parameters {
+        let Ok(field) = ::rerun::ComponentIdentifier::try_new(&p.key) else {
+            continue;
+        };
+        match &p.value {
+            ParameterValue::Number(v) => {
+                markdown.push_str(&format!("| {} | {v} | {} |\n", p.key, p.unit));
+                properties = properties.with_component::<::rerun::components::Scalar>(field, [*v]);
+            }
+            ParameterValue::Text(v) => {
+                markdown.push_str(&format!("| {} | {v} | |\n", p.key));
+                properties =
+                    properties.with_component::<::rerun::components::Text>(field, [v.as_str()]);
+            }
+        }
+    }
+    markdown.push_str(&format!(
+        "\nStrand tensions are in {}; the world frame is in metres, z up.\n",
+        view.fixed().tension_unit
+    ));
+    rec.send_property("scene", &properties)?;
+    rec.log_static("parameters", &TextDocument::from_markdown(markdown))
+}
+
+fn time_columns<S: Sample>(trajectory: &Trajectory<S>, indices: &[usize]) -> [TimeColumn; 2] {
+    [
+        TimeColumn::new_sequence("step", indices.iter().map(|&k| k as i64)),
+        TimeColumn::new_duration_secs(
+            "sim_time",
+            indices.iter().map(|&k| trajectory.samples[k].time()),
+        ),
+    ]
+}
+
+/// Every series as one column each: far cheaper than a row per sample.
+fn log_series<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    trajectory: &Trajectory<S>,
+    indices: &[usize],
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let solver = trajectory.solver.name();
+    let names = series_names(run.view);
+    let rows: Vec<Vec<f64>> = indices
+        .iter()
+        .map(|&k| series_values(run.view, &trajectory.samples[k]))
+        .collect();
+    for (c, name) in names.iter().enumerate() {
+        let path = format!("plots/{solver}/{name}");
+        let label = name.rsplit('/').next().unwrap_or(name);
+        rec.log_static(
+            path.as_str(),
+            &SeriesLines::new().with_names([format!("{label} ({solver})")]),
+        )?;
+        for start in (0..indices.len()).step_by(ROWS_PER_CHUNK) {
+            let end = (start + ROWS_PER_CHUNK).min(indices.len());
+            rec.send_columns(
+                path.as_str(),
+                time_columns(trajectory, &indices[start..end]),
+                Scalars::new(rows[start..end].iter().map(|r| r[c])).columns_of_unit_batches()?,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Rows per `send_columns` call. Reading cost grows faster than linearly with a chunk's
+/// rows: one chunk per entity for a long run made `rerun rrd verify` take 8.5 min
+/// (77 000 rows); for the default whirl, 512-row chunks verify in 1.5 s, 128-row ones in
+/// 0.4 s at +30 % file size.
+const ROWS_PER_CHUNK: usize = 128;
+
+/// The 3D drawing, one row per logged sample, sent as columns: a row at a time through
+/// `log` cost ~40 µs per sample (the batcher and per-row serialisation), columns a few.
+/// Colours and radii that never change are static.
+fn log_scene<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    trajectory: &Trajectory<S>,
+    indices: &[usize],
+    max_tension: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    for start in (0..indices.len()).step_by(ROWS_PER_CHUNK) {
+        let end = (start + ROWS_PER_CHUNK).min(indices.len());
+        log_scene_rows(rec, run, trajectory, indices, start..end, max_tension)?;
+    }
+    Ok(())
+}
+
+/// Rows `rows` of `indices` of the 3D drawing.
+fn log_scene_rows<S: Sample>(
+    rec: &RecordingStream,
+    run: &RecordedRun<S>,
+    trajectory: &Trajectory<S>,
+    all: &[usize],
+    rows: std::ops::Range<usize>,
+    max_tension: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let solver = trajectory.solver.name();
+    let ghost = run.is_ghost(trajectory.solver);
+    let tint = |c: [u8; 4]| if ghost { GHOST_COLOR } else { c };
+    let radius = run.view.fixed().body_radius as f32;
+    let base = format!("world/{solver}");
+    let first_row = rows.start;
+    let indices = &all[rows];
+    let mut body = Vec::with_capacity(indices.len());
+    let (mut legs, mut leg_counts) = (Vec::new(), Vec::new());
+    let (mut strands, mut strand_colors, mut strand_radii, mut strand_counts) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut pivots, mut pivot_rows) = (Vec::new(), Vec::new());
+    let mut trails = Vec::with_capacity(indices.len());
+    for (i, &k) in indices.iter().enumerate() {
+        let i = first_row + i;
+        let pose = run.view.pose(&trajectory.samples[k]);
+        body.push(f32x3(pose.body));
+        leg_counts.push(pose.legs.len());
+        legs.extend(pose.legs.iter().map(|l| vec![f32x3(l[0]), f32x3(l[1])]));
+        strand_counts.push(pose.strands.len());
+        for strand in &pose.strands {
+            strands.push(vec![f32x3(strand.anchor), f32x3(strand.end)]);
+            strand_colors.push(tint(tension_color(strand.tension, max_tension)));
+            // Slack strands thinner as well as grey.
+            strand_radii.push(if strand.tension > 0.0 { 0.12 } else { 0.06 } * radius);
+        }
+        if let Some(pivot) = pose.pivot {
+            pivots.push(f32x3(pivot));
+            pivot_rows.push(k);
+        }
+        trails.push(
+            trail(trajectory, all, i)
+                .into_iter()
+                .map(f32x3)
+                .collect::<Vec<_>>(),
+        );
+    }
+
+    let body_path = format!("{base}/body");
+    rec.log_static(
+        body_path.as_str(),
+        &Points3D::update_fields()
+            .with_radii([radius])
+            .with_colors([tint(BODY_COLOR)]),
+    )?;
+    rec.send_columns(
+        body_path.as_str(),
+        time_columns(trajectory, indices),
+        Points3D::update_fields()
+            .with_positions(body)
+            .columns_of_unit_batches()?,
+    )?;
+    if !legs.is_empty() {
+        let path = format!("{base}/legs");
+        rec.log_static(
+            path.as_str(),
+            &LineStrips3D::update_fields()
+                .with_radii([0.15 * radius])
+                .with_colors([tint(LEG_COLOR)]),
+        )?;
+        rec.send_columns(
+            path.as_str(),
+            time_columns(trajectory, indices),
+            LineStrips3D::update_fields()
+                .with_strips(legs)
+                .columns(leg_counts)?,
+        )?;
+    }
+    if !strands.is_empty() {
+        rec.send_columns(
+            format!("{base}/strands"),
+            time_columns(trajectory, indices),
+            LineStrips3D::new(strands)
+                .with_colors(strand_colors)
+                .with_radii(strand_radii)
+                .columns(strand_counts)?,
+        )?;
+    }
+    if !pivots.is_empty() {
+        let path = format!("{base}/pivot");
+        rec.log_static(
+            path.as_str(),
+            &Points3D::update_fields()
+                .with_radii([0.5 * radius])
+                .with_colors([PIVOT_COLOR]),
+        )?;
+        rec.send_columns(
+            path.as_str(),
+            time_columns(trajectory, &pivot_rows),
+            Points3D::update_fields()
+                .with_positions(pivots)
+                .columns_of_unit_batches()?,
+        )?;
+    }
+    let path = format!("{base}/trail");
+    rec.log_static(
+        path.as_str(),
+        &LineStrips3D::update_fields()
+            .with_radii([0.1 * radius])
+            .with_colors([tint(TRAIL_COLOR)]),
+    )?;
+    rec.send_columns(
+        path.as_str(),
+        time_columns(trajectory, indices),
+        LineStrips3D::update_fields()
+            .with_strips(trails)
+            .columns_of_unit_batches()?,
+    )?;
+    Ok(())
+}
+
+/// How the run ended, at its last sample.
+fn log_end<S: Sample>(
+    rec: &RecordingStream,
+    trajectory: &Trajectory<S>,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let Some(last) = trajectory.samples.last() else {
+        return Ok(());
+    };
+    rec.set_time_sequence("step", trajectory.samples.len() as i64 - 1);
+    rec.set_duration_secs("sim_time", last.time());
+    let (text, level) = match &trajectory.end {
+        RunEnd::Completed => ("completed".to_string(), "INFO"),
+        RunEnd::Halted { t, position } => (
+            format!("halted at t = {t} s, x = {position} m (Filippov pseudo-equilibrium)"),
+            "INFO",
+        ),
+        RunEnd::Failed { t, reason } => (format!("failed at t = {t} s: {reason}"), "ERROR"),
+    };
+    rec.log(
+        format!("run/{}/end", trajectory.solver.name()),
+        &TextLog::new(text).with_level(level),
+    )
+}
