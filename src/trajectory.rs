@@ -29,7 +29,7 @@ impl fmt::Display for Solver {
 }
 
 /// One sample of a motion. `COLUMNS` and [`Sample::row`] are the CSV contract of DESIGN.md.
-pub trait Sample: Clone + fmt::Debug {
+pub trait Sample: Clone + fmt::Debug + Send + Sync {
     /// CSV header, in order, starting with `t`.
     const COLUMNS: &'static [&'static str];
     /// Time of the sample, s.

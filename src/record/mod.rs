@@ -364,12 +364,22 @@ pub enum RecordError {
 
 /// Write every recording `options` asks for.
 pub fn record<S: Sample>(run: &RecordedRun<S>, options: &RecordOptions) -> Result<(), RecordError> {
-    if let Some(path) = &options.mcap {
-        mcap::write(path, run, options.log_hz)?;
-    }
-    if options.rrd.is_some() || options.live != rerun::Live::None {
-        rerun::write(options.rrd.as_deref(), &options.live, run, options.log_hz)?;
-    }
+    // The two files are independent: write them at once (measured: recording is most of a
+    // plain run's wall time, and the machine has two cores).
+    let (mcap_result, rerun_result) = std::thread::scope(|scope| {
+        let mcap = scope.spawn(|| match &options.mcap {
+            Some(path) => mcap::write(path, run, options.log_hz),
+            None => Ok(()),
+        });
+        let rerun = if options.rrd.is_some() || options.live != rerun::Live::None {
+            rerun::write(options.rrd.as_deref(), &options.live, run, options.log_hz)
+        } else {
+            Ok(())
+        };
+        (mcap.join(), rerun)
+    });
+    mcap_result.unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
+    rerun_result?;
     Ok(())
 }
 

@@ -84,7 +84,7 @@ pub enum ParameterValue {
 }
 
 /// How a motion is recorded. Implemented by each scene for its sample type.
-pub trait View<S: Sample> {
+pub trait View<S: Sample>: Sync {
     /// The command that runs it (`shake`, `whirl`, `vibrate`): the first part of the
     /// default recording name.
     fn command(&self) -> &'static str;
