@@ -10,12 +10,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
 use std::time::Duration;
 use webdyn::record::rerun::{self as rrd, Live};
-use webdyn::record::{DEFAULT_LOG_HZ, RecordedRun, mcap};
+use webdyn::record::{self, DEFAULT_LOG_HZ, RecordOptions, RecordedRun, mcap};
 use webdyn::trajectory::{Sample, Trajectory};
 
+/// Both files as a plain command writes them (`record::record`: the two in parallel).
 fn both<S: Sample>(run: &RecordedRun<S>, dir: &Path) {
-    mcap::write(&dir.join("run.mcap"), run, DEFAULT_LOG_HZ).unwrap();
-    rrd::write(Some(&dir.join("run.rrd")), &Live::None, run, DEFAULT_LOG_HZ).unwrap();
+    let options = RecordOptions { rrd: Some(dir.join("run.rrd")), mcap: Some(dir.join("run.mcap")), live: Live::None, log_hz: DEFAULT_LOG_HZ };
+    record::record(run, &options).unwrap();
 }
 
 fn bench_motion<S: Sample>(
