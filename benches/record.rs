@@ -15,7 +15,12 @@ use webdyn::trajectory::{Sample, Trajectory};
 
 /// Both files as a plain command writes them (`record::record`: the two in parallel).
 fn both<S: Sample>(run: &RecordedRun<S>, dir: &Path) {
-    let options = RecordOptions { rrd: Some(dir.join("run.rrd")), mcap: Some(dir.join("run.mcap")), live: Live::None, log_hz: DEFAULT_LOG_HZ };
+    let options = RecordOptions {
+        rrd: Some(dir.join("run.rrd")),
+        mcap: Some(dir.join("run.mcap")),
+        live: Live::None,
+        log_hz: DEFAULT_LOG_HZ,
+    };
     record::record(run, &options).unwrap();
 }
 

@@ -127,6 +127,11 @@ pub(crate) fn na(v: Vector) -> nalgebra::Vector3<f64> {
     nalgebra::Vector3::new(v.x, v.y, v.z)
 }
 
+/// nalgebra → glam at the engine edge.
+pub(crate) fn from_na(v: nalgebra::Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
 /// Number of samples of a run to `t_end` at spacing `sample_dt`: k = 0, 1, … with
 /// k·sample_dt ≤ t_end (the same grid as [`crate::ode`]).
 pub(crate) fn sample_count(t_end: f64, sample_dt: f64) -> usize {

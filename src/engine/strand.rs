@@ -6,9 +6,10 @@
 //! the scene calls [`StrandSet::apply`], which measures every strand from the bodies'
 //! current poses and adds its tension k{ℓ − ℓ₀}₊ at both ends, equal and opposite. The
 //! force is held over the step (rapier integrates external forces once per step), so it is
-//! exact for the step's start state and the method is the symplectic Euler of rapier's
-//! integrator. Works between a body and the world frame or between two bodies of any
-//! rapier world.
+//! exact for the step's start state; rapier's kick-then-drift step is symplectic Euler,
+//! and with the scenes' half-step start (`EngineSettings::half_kick`) it becomes
+//! Störmer–Verlet, second order (docs/validation.md). Works between a body and the world
+//! frame or between two bodies of any rapier world.
 
 use super::{Vector, array, vector};
 use rapier3d_f64::prelude::{RigidBodyHandle, RigidBodySet};

@@ -8,7 +8,7 @@
 //! centre is made negligible ([`POINT_INERTIA_RATIO`] of mℓ²); otherwise it would be a
 //! physical pendulum and swing measurably slower.
 
-use super::{EngineSettings, EngineStats, Vector, array, na, sample_count, vector};
+use super::{EngineSettings, EngineStats, Vector, array, from_na, na, sample_count, vector};
 use crate::model::whirl::{WhirlInitial, WhirlParams, angles_from_relative, relative_velocity};
 use crate::trajectory::{RunEnd, Solver, Trajectory, WhirlSample};
 use rapier3d_f64::math::Rotation;
@@ -248,11 +248,6 @@ fn initial_accelerations(params: &WhirlParams, r: Vector, v: Vector) -> (Vector,
     let applied = Vector::new(0.0, 0.0, -params.gravity) - a_pivot;
     let lambda = -(v.length_squared() + r.dot(applied)) / r.length_squared();
     (a_pivot, applied + r * lambda)
-}
-
-/// nalgebra → glam at the engine edge.
-fn from_na(v: nalgebra::Vector3<f64>) -> Vector {
-    Vector::new(v.x, v.y, v.z)
 }
 
 /// Pivot velocity (−bω sin ωt, bω cos ωt), m/s.

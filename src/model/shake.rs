@@ -99,9 +99,14 @@ impl ShakeParams {
     /// A* = 2h(sin φ₊ − sin φ₋)/(2πζ), with ω the small-amplitude angular frequency at φ₋.
     /// A linear estimate: the web stiffens with amplitude (docs/paper-notes.md).
     pub fn balanced_amplitude(&self) -> f64 {
+        self.amplitude_change_per_cycle() / (std::f64::consts::TAU * self.damping_ratio())
+    }
+
+    /// Damping ratio ζ = c/(2mω) of the web, with ω the small-amplitude angular frequency
+    /// at φ₋ (dimensionless; 1 is critical damping).
+    pub fn damping_ratio(&self) -> f64 {
         let omega = std::f64::consts::TAU * self.small_amplitude_frequency(self.phi_minus);
-        let ratio = self.damping / (2.0 * self.mass * omega);
-        self.amplitude_change_per_cycle() / (std::f64::consts::TAU * ratio)
+        self.damping / (2.0 * self.mass * omega)
     }
 
     /// Small-amplitude frequency about x = h sin φ, Hz, from linearising eq. (9) exactly:

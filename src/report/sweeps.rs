@@ -438,7 +438,6 @@ pub fn shake_dissipation(sizes: &SweepSizes) -> (Vec<DampingCell>, String) {
                 damping,
                 ..ShakeParams::paper()
             };
-            let omega = 2.0 * PI * params.small_amplitude_frequency(params.phi_minus);
             let run = shake::solve(
                 &params,
                 &ShakeInitial {
@@ -462,7 +461,7 @@ pub fn shake_dissipation(sizes: &SweepSizes) -> (Vec<DampingCell>, String) {
             bar.inc(1);
             DampingCell {
                 damping,
-                damping_ratio: damping / (2.0 * params.mass * omega),
+                damping_ratio: params.damping_ratio(),
                 amplitude,
                 estimate: params.balanced_amplitude(),
                 settled,
