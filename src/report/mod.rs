@@ -707,15 +707,25 @@ fn sweep_figures(
     plot::render(&dir.join("stabilimentum.png"), &panels, 2, (620, 480))?;
     let stab_text = match (stab.first(), stab.last()) {
         (Some(a), Some(b)) if stab.len() > 1 => format!(
-            "With equal strands the major axis of an orbit started at rest lies on average {:.1}° from the nearest web axis (it follows the start); with the vertical strands {:.1}× stiffer (frequency ratio {:.2} between the axes) it lies {:.1}° away, the mean anisotropy goes from {:.2} to {:.2} and box orbits from {:.0} % to {:.0} %. {}",
+            "With equal strands the major axis of an orbit started at rest lies on average {:.1}° from the nearest web axis (it follows the start); with the vertical strands {:.1}× stiffer (frequency ratio {:.2} between the axes) it lies {:.1}° away, and the mean anisotropy of the path goes from {:.2} (1 is a straight swing) to {:.2} (a Lissajous figure filling a box aligned with the web's axes){}. {}",
             a.axis_offset_deg,
             b.factor,
             b.frequency_ratio,
             b.axis_offset_deg,
             a.anisotropy,
             b.anisotropy,
-            100.0 * a.box_fraction,
-            100.0 * b.box_fraction,
+            if a.box_fraction == b.box_fraction {
+                format!(
+                    "; all of them are box orbits ({:.0} %) either way",
+                    100.0 * a.box_fraction
+                )
+            } else {
+                format!(
+                    "; box orbits go from {:.0} % to {:.0} %",
+                    100.0 * a.box_fraction,
+                    100.0 * b.box_fraction
+                )
+            },
             if b.axis_offset_deg < 0.5 * a.axis_offset_deg {
                 "The motion acquires the preferred axes the Discussion predicts: orbits lock onto the stabilimentum's axis and the one across it."
             } else {
