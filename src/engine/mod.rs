@@ -132,6 +132,15 @@ pub(crate) fn from_na(v: nalgebra::Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
+/// Ctrl-C ([`crate::interrupt`]) before sample `k`: the end of a run stopped like a failed
+/// one, keeping the samples so far.
+pub(crate) fn interruption(k: usize, sample_dt: f64) -> Option<crate::trajectory::RunEnd> {
+    crate::interrupt::requested().then(|| crate::trajectory::RunEnd::Failed {
+        t: (k - 1) as f64 * sample_dt,
+        reason: "interrupted".into(),
+    })
+}
+
 /// Number of samples of a run to `t_end` at spacing `sample_dt`: k = 0, 1, … with
 /// k·sample_dt ≤ t_end (the same grid as [`crate::ode`]).
 pub(crate) fn sample_count(t_end: f64, sample_dt: f64) -> usize {

@@ -115,12 +115,8 @@ pub fn run(
     let mut steps = 0usize;
     let mut end = RunEnd::Completed;
     'run: for k in 1..count {
-        // Ctrl-C (crate::interrupt): stop like a failed run, keeping the samples so far.
-        if crate::interrupt::requested() {
-            end = RunEnd::Failed {
-                t: (k - 1) as f64 * sample_dt,
-                reason: "interrupted".into(),
-            };
+        if let Some(stopped) = super::interruption(k, sample_dt) {
+            end = stopped;
             break 'run;
         }
         for _ in 0..per_sample {

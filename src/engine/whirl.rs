@@ -168,12 +168,8 @@ pub fn run(
     // v(t) ≈ v(t − dt/2) + ½[v(t − dt/2) − v(t − 3dt/2)] (second order, like the positions).
     let mut stored_before = world.bodies[body].linvel();
     'run: for k in 1..count {
-        // Ctrl-C (crate::interrupt): stop like a failed run, keeping the samples so far.
-        if crate::interrupt::requested() {
-            end = RunEnd::Failed {
-                t: (k - 1) as f64 * sample_dt,
-                reason: "interrupted".into(),
-            };
+        if let Some(stopped) = super::interruption(k, sample_dt) {
+            end = stopped;
             break 'run;
         }
         for _ in 0..per_sample {
