@@ -152,7 +152,7 @@ fn whirl_tables() {
             e4c[i],
             order(&e4c, i),
             err_until(&refs[2], &runs[2].trajectory, 20.0),
-            runs[0].max_leg_error
+            runs[0].stats.constraint_drift.unwrap_or(f64::NAN)
         );
     }
     println!();

@@ -144,21 +144,43 @@ pub struct Agreement {
     pub samples: usize,
 }
 
-/// Position error between two trajectories sampled on the same grid.
+/// |a − b| of the body position at the sample times both trajectories have, m, as
+/// (index in `b`, time, error): samples are paired by time (within 1e-6 of the finer
+/// spacing), so runs with different `sample_dt` or lengths compare only where they meet.
+pub fn position_errors<S: Sample>(a: &Trajectory<S>, b: &Trajectory<S>) -> Vec<(usize, f64, f64)> {
+    let tolerance = 1e-6 * a.sample_dt.min(b.sample_dt);
+    let mut errors = Vec::new();
+    let mut i = 0;
+    for (k, sb) in b.samples.iter().enumerate() {
+        let t = sb.time();
+        while i < a.samples.len() && a.samples[i].time() < t - tolerance {
+            i += 1;
+        }
+        let Some(sa) = a.samples.get(i) else { break };
+        if (sa.time() - t).abs() <= tolerance {
+            let (pa, pb) = (sa.position(), sb.position());
+            let e = ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2))
+                .sqrt();
+            errors.push((k, t, e));
+        }
+    }
+    errors
+}
+
+/// The agreement of two trajectories of the same motion: the largest position error over
+/// the samples they share in time ([`position_errors`]). The one engine−ODE comparison of
+/// the CLI, the report and the recordings.
 pub fn agreement<S: Sample>(a: &Trajectory<S>, b: &Trajectory<S>) -> Agreement {
-    let n = a.samples.len().min(b.samples.len());
+    let errors = position_errors(a, b);
     let mut worst = Agreement {
         max_position_error: 0.0,
         at: 0.0,
-        samples: n,
+        samples: errors.len(),
     };
-    for (sa, sb) in a.samples.iter().zip(&b.samples).take(n) {
-        let (pa, pb) = (sa.position(), sb.position());
-        let e =
-            ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2)).sqrt();
+    for (_, t, e) in errors {
         if e > worst.max_position_error {
             worst.max_position_error = e;
-            worst.at = sa.time();
+            worst.at = t;
         }
     }
     worst

@@ -147,16 +147,23 @@ pub struct OdeRun<const N: usize> {
     pub end: OdeEnd<N>,
     /// Accepted solver steps.
     pub steps: usize,
+    /// Evaluations of the right-hand side.
+    pub rhs_evaluations: usize,
 }
 
-struct RhsFn<F>(F);
+/// The right-hand side, counting its evaluations.
+struct RhsFn<F> {
+    rhs: F,
+    evaluations: std::cell::Cell<usize>,
+}
 
 impl<F, const N: usize> ODE<f64, State<N>> for RhsFn<F>
 where
     F: Fn(f64, &State<N>) -> State<N>,
 {
     fn diff(&self, t: f64, y: &State<N>, dydt: &mut State<N>) {
-        *dydt = (self.0)(t, y);
+        self.evaluations.set(self.evaluations.get() + 1);
+        *dydt = (self.rhs)(t, y);
     }
 }
 
@@ -406,13 +413,17 @@ where
             events: Vec::new(),
             end: OdeEnd::Completed,
             steps: 0,
+            rhs_evaluations: 0,
         },
     };
     if !y0.iter().all(|v| v.is_finite()) {
         solout.run.end = OdeEnd::NonFinite { t: t0 };
         return solout.run;
     }
-    let system = RhsFn(rhs);
+    let system = RhsFn {
+        rhs,
+        evaluations: std::cell::Cell::new(0),
+    };
     let mut method = ExplicitRungeKutta::rkv989e()
         .rtol(settings.rtol)
         .atol(settings.atol)
@@ -422,6 +433,7 @@ where
     }
     let result = solve_ode(&mut method, &system, t0, t_end, &y0, &mut solout);
     let mut run = solout.run;
+    run.rhs_evaluations = system.evaluations.get();
     if let Err(error) = result {
         use differential_equations::error::Error;
         // Where the solver gave up, when it says; else the last good sample.

@@ -159,7 +159,7 @@ struct RawRun {
 #[derive(Debug, Default, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawShake {
-    strategy: Option<String>,
+    strategy: Option<Strategy>,
     mass: Option<f64>,
     stiffness: Option<f64>,
     natural_length: Option<f64>,
@@ -186,7 +186,7 @@ struct RawWhirl {
 #[derive(Debug, Default, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawVibrate {
-    web: Option<String>,
+    web: Option<WebKind>,
     strings: Option<i64>,
     mass: Option<f64>,
     stiffness: Option<f64>,
@@ -195,6 +195,29 @@ struct RawVibrate {
     anchors: Option<Vec<Vec<f64>>>,
     strand_stiffness: Option<Vec<f64>>,
     initial: Option<Vec<f64>>,
+}
+
+/// The kind of web of a vibrate scene (`[vibrate] web`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WebKind {
+    /// A regular N-gon of equal strands, one straight up (eq. 35): `strings`, `stretch`.
+    Regular,
+    /// Strands to given anchors: `anchors`, optional `strand_stiffness`.
+    Points,
+    /// Infinitely many strands on a hoop (eq. 23): `stretch`.
+    Continuum,
+}
+
+impl WebKind {
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            WebKind::Regular => "regular",
+            WebKind::Points => "points",
+            WebKind::Continuum => "continuum",
+        }
+    }
 }
 
 /// Values set on the command line, each with the flag that set it (for error messages).
@@ -311,13 +334,6 @@ impl Checker<'_> {
         default: f64,
     ) -> Result<f64, SceneError> {
         self.number(key, file_value, default, "(0, ∞)", |v| v > 0.0)
-    }
-
-    fn text(&self, key: &str, file_value: Option<String>, default: &str) -> String {
-        self.overrides
-            .get_text(key)
-            .or(file_value)
-            .unwrap_or_else(|| default.to_string())
     }
 
     fn list(
@@ -486,15 +502,14 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
     let c = Checker { file, overrides };
     let paper = ShakeParams::paper();
     let s = raw.shake.clone().unwrap_or_default();
-    let strategy = match c.text("shake.strategy", s.strategy, "pump").as_str() {
-        "pump" => Strategy::Pump,
-        "damp" => Strategy::Damp,
-        other => {
-            return Err(c.error(
+    let strategy = match c.overrides.get_text("shake.strategy") {
+        None => s.strategy.unwrap_or(Strategy::Pump),
+        Some(text) => <Strategy as clap::ValueEnum>::from_str(&text, false).map_err(|_| {
+            c.error(
                 "shake.strategy",
-                format!("\"{other}\" is not a strategy; expected \"pump\" or \"damp\""),
-            ));
-        }
+                format!("\"{text}\" is not a strategy; expected \"pump\" or \"damp\""),
+            )
+        })?,
     };
     let angle = |key: &str, v: Option<f64>, default: f64| {
         c.number(key, v, default, "[0, 90) degrees", |d| {
@@ -658,7 +673,20 @@ pub fn load_vibrate(
         v.natural_length,
         paper.natural_length,
     )?;
-    let kind = c.text("vibrate.web", v.web.clone(), "regular");
+    let kind = match c.overrides.get_text("vibrate.web") {
+        None => v.web.unwrap_or(WebKind::Regular),
+        Some(text) => match text.as_str() {
+            "regular" => WebKind::Regular,
+            "points" => WebKind::Points,
+            "continuum" => WebKind::Continuum,
+            other => {
+                return Err(c.error(
+                    "vibrate.web",
+                    format!("\"{other}\" is not a web; expected \"regular\", \"points\" or \"continuum\""),
+                ));
+            }
+        },
+    };
     // A key that belongs to another kind of web would be silently ignored: refuse it.
     // When a flag chose the web (`--strings`), it replaces the scene's web, so only keys from
     // flags are checked against it.
@@ -669,40 +697,45 @@ pub fn load_vibrate(
         (
             "vibrate.strings",
             v.strings.is_some(),
-            ["regular", "regular"],
+            [WebKind::Regular, WebKind::Regular],
         ),
-        ("vibrate.anchors", v.anchors.is_some(), ["points", "points"]),
+        (
+            "vibrate.anchors",
+            v.anchors.is_some(),
+            [WebKind::Points, WebKind::Points],
+        ),
         (
             "vibrate.strand_stiffness",
             v.strand_stiffness.is_some(),
-            ["points", "points"],
+            [WebKind::Points, WebKind::Points],
         ),
         (
             "vibrate.stretch",
             v.stretch.is_some(),
-            ["regular", "continuum"],
+            [WebKind::Regular, WebKind::Continuum],
         ),
     ] {
-        if given(key, in_file) && !kinds.contains(&kind.as_str()) {
+        if given(key, in_file) && !kinds.contains(&kind) {
             return Err(c.error(
                 key,
                 format!(
-                    "applies only to web = \"{}\"{}; this web is \"{kind}\"",
-                    kinds[0],
+                    "applies only to web = \"{}\"{}; this web is \"{}\"",
+                    kinds[0].name(),
                     if kinds[0] != kinds[1] {
-                        format!(" or \"{}\"", kinds[1])
+                        format!(" or \"{}\"", kinds[1].name())
                     } else {
                         String::new()
-                    }
+                    },
+                    kind.name()
                 ),
             ));
         }
     }
-    let web = match kind.as_str() {
-        "regular" | "continuum" => {
+    let web = match kind {
+        WebKind::Regular | WebKind::Continuum => {
             // a > 0 is the model's assumption that the web is pre-stretched (§2.3).
             let stretch = c.positive("vibrate.stretch", v.stretch, 0.03)?;
-            if kind == "continuum" {
+            if kind == WebKind::Continuum {
                 Web::Continuum(ContinuumWeb {
                     mass,
                     stiffness,
@@ -734,66 +767,28 @@ pub fn load_vibrate(
                 ))
             }
         }
-        "points" => {
+        WebKind::Points => {
             let Some(points) = v.anchors.clone() else {
                 return Err(c.error(
                     "vibrate.anchors",
                     "web = \"points\" needs anchors = [[x, y], ...] (at least one strand)".into(),
                 ));
             };
-            if points.is_empty() {
-                return Err(c.error(
-                    "vibrate.anchors",
-                    "expected at least one strand, got none".into(),
-                ));
-            }
-            let mut anchors = Vec::with_capacity(points.len());
-            for (j, p) in points.iter().enumerate() {
-                if p.len() != 2 || !p.iter().all(|v| v.is_finite()) {
-                    return Err(c.error(
-                        "vibrate.anchors",
-                        format!("anchor {j} = {p:?}: expected two finite numbers [x, y] in m"),
-                    ));
-                }
-                // Every strand must be taut with the spider at the centre of the web (§2.3).
-                let distance = p[0].hypot(p[1]);
-                if distance <= natural_length {
-                    return Err(c.error(
-                        "vibrate.anchors",
-                        format!("anchor {j} is {distance:.4} m from the centre: every anchor must lie farther than natural_length = {natural_length} m so the web is pre-stretched"),
-                    ));
-                }
-                anchors.push([p[0], p[1]]);
-            }
-            let strand_stiffness = match v.strand_stiffness.clone() {
-                None => vec![stiffness; anchors.len()],
-                Some(list)
-                    if list.len() == anchors.len()
-                        && list.iter().all(|k| k.is_finite() && *k > 0.0) =>
-                {
-                    list
-                }
-                Some(list) => {
-                    return Err(c.error(
-                        "vibrate.strand_stiffness",
-                        format!("expected {} finite numbers in (0, ∞) N/m, one per anchor; got {list:?}", anchors.len()),
-                    ));
-                }
-            };
+            let anchors: Vec<[f64; 2]> =
+                anchor_list(&c, "vibrate.anchors", &points, natural_length)?;
+            let strand_stiffness = stiffness_list(
+                &c,
+                "vibrate.strand_stiffness",
+                v.strand_stiffness.clone(),
+                anchors.len(),
+                stiffness,
+            )?;
             Web::Strands(StrandWeb {
                 mass,
                 natural_length,
                 anchors,
                 stiffness: strand_stiffness,
             })
-        }
-        other => {
-            return Err(c.error(
-                "vibrate.web",
-                format!(
-                    "\"{other}\" is not a web; expected \"regular\", \"points\" or \"continuum\""
-                ),
-            ));
         }
     };
     let f = VibrateInitial::figure_5a();
@@ -831,6 +826,66 @@ pub fn load_vibrate(
         web,
         initial,
     })
+}
+
+/// The anchors Z_j of a web of strands from `points` (`[x, y]` or `[x, y, z]`, m), each
+/// farther than `natural_length` from the centre so the web is pre-stretched (§2.3).
+fn anchor_list<const D: usize>(
+    c: &Checker,
+    key: &str,
+    points: &[Vec<f64>],
+    natural_length: f64,
+) -> Result<Vec<[f64; D]>, SceneError> {
+    let names = ["x", "y", "z"][..D].join(", ");
+    if points.is_empty() {
+        return Err(c.error(key, "expected at least one strand, got none".into()));
+    }
+    let mut anchors = Vec::with_capacity(points.len());
+    for (j, p) in points.iter().enumerate() {
+        let Ok(point) = <[f64; D]>::try_from(p.as_slice()) else {
+            return Err(c.error(
+                key,
+                format!("anchor {j} = {p:?}: expected {D} finite numbers [{names}] in m"),
+            ));
+        };
+        if !point.iter().all(|v| v.is_finite()) {
+            return Err(c.error(
+                key,
+                format!("anchor {j} = {p:?}: expected {D} finite numbers [{names}] in m"),
+            ));
+        }
+        // Every strand must be taut with the spider at the centre of the web (§2.3).
+        let distance = point.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if distance <= natural_length {
+            return Err(c.error(
+                key,
+                format!("anchor {j} is {distance:.4} m from the centre: every anchor must lie farther than natural_length = {natural_length} m so the web is pre-stretched"),
+            ));
+        }
+        anchors.push(point);
+    }
+    Ok(anchors)
+}
+
+/// Per-strand stiffness, N/m: the list (one finite positive value per anchor), else
+/// `default` for every strand.
+fn stiffness_list(
+    c: &Checker,
+    key: &str,
+    list: Option<Vec<f64>>,
+    count: usize,
+    default: f64,
+) -> Result<Vec<f64>, SceneError> {
+    match list {
+        None => Ok(vec![default; count]),
+        Some(list) if list.len() == count && list.iter().all(|k| k.is_finite() && *k > 0.0) => {
+            Ok(list)
+        }
+        Some(list) => Err(c.error(
+            key,
+            format!("expected {count} finite numbers in (0, ∞) N/m, one per anchor; got {list:?}"),
+        )),
+    }
 }
 
 /// The scene files shipped in `scenes/`, with the motion each is for.

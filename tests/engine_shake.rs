@@ -7,6 +7,7 @@ use webdyn::analysis;
 use webdyn::engine::{EngineSettings, defaults, shake};
 use webdyn::model::shake as model;
 use webdyn::ode::OdeSettings;
+use webdyn::outcome::Outcome;
 use webdyn::scene::{self, Overrides, ShakeScene};
 use webdyn::trajectory::{RunEnd, ShakeSample, Trajectory};
 
@@ -26,7 +27,7 @@ fn reference(scene: &ShakeScene) -> model::ShakeRun {
     model::solve(&scene.params, &scene.initial, scene.run.t_end, &settings)
 }
 
-fn engine(scene: &ShakeScene) -> shake::ShakeEngineRun {
+fn engine(scene: &ShakeScene) -> Outcome<ShakeSample> {
     shake::run(
         &scene.params,
         &scene.initial,
@@ -94,7 +95,7 @@ fn pumping_engine_frequency_and_trajectory_match_the_ode() {
         "position error {:e} m",
         a.max_position_error
     );
-    assert_eq!(eng.switches.len(), ode.switches.len());
+    assert_eq!(eng.switches().len(), ode.switches.len());
 }
 
 #[test]

@@ -89,7 +89,8 @@ fn the_leg_joint_keeps_its_length() {
         &EngineSettings::new(defaults::WHIRL_DT),
     );
     // Measured 4.2e-7 m at the default step for 4c (O(dt²)).
-    assert!(e.max_leg_error < 2e-6, "leg drift {:e} m", e.max_leg_error);
+    let leg_error = e.stats.constraint_drift.expect("the leg joint is measured");
+    assert!(leg_error < 2e-6, "leg drift {leg_error:e} m");
 }
 
 #[test]
@@ -128,13 +129,14 @@ fn web_sensor_reports_each_passage_above_the_web_plane() {
         !passages.is_empty(),
         "this start should reach the web plane"
     );
+    let contacts = e.contacts();
     assert_eq!(
-        e.contacts.len(),
+        contacts.len(),
         passages.len(),
         "{:?} vs {passages:?}",
-        e.contacts
+        contacts
     );
-    for (c, (t0, t1)) in e.contacts.iter().zip(&passages) {
+    for (c, (t0, t1)) in contacts.iter().zip(&passages) {
         // The contact starts within the sample interval before the ODE's first sample above.
         assert!(
             c.start > t0 - 1e-3 - 1e-6 && c.start <= t0 + 1e-6,

@@ -1,12 +1,16 @@
-//! The command-line programs' shared part: flags common to all three, parsing of flag
-//! values, and the one place where an error becomes a message and an exit code
-//! (0 success, 2 bad input with nothing written, 1 a run that failed after writing what it
-//! had).
+//! The command-line programs' shared part: flags common to every command, parsing of flag
+//! values, the one generic command ([`run`]) that takes any [`Motion`]'s scene through the
+//! pipeline to its summary, CSV and recordings, and the one place where an error becomes a
+//! message and an exit code (0 success, 2 bad input with nothing written, 1 a run that
+//! failed after writing what it had).
 
 pub mod shake;
 pub mod vibrate;
 pub mod whirl;
 
+pub use crate::motion::SolverChoice;
+use crate::motion::{self, Motion};
+use crate::outcome::Outcome;
 use crate::record::{self, RecordOptions, RecordedRun, rerun, view::View};
 use crate::scene::{Overrides, SceneError};
 use crate::trajectory::{Sample, Solver, Trajectory};
@@ -71,12 +75,12 @@ impl CommonArgs {
 
     /// Does this run use the ODE solver?
     pub fn runs_ode(&self) -> bool {
-        matches!(self.solver, SolverChoice::Ode | SolverChoice::Both)
+        self.solver.runs_ode()
     }
 
     /// Does this run use the engine?
     pub fn runs_engine(&self) -> bool {
-        matches!(self.solver, SolverChoice::Engine | SolverChoice::Both)
+        self.solver.runs_engine()
     }
 
     /// Where the CSV of `solver`'s trajectory goes: FILE itself with one solver, or
@@ -157,23 +161,14 @@ impl CommonArgs {
     }
 }
 
-/// `--solver`: which solver runs the motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum SolverChoice {
-    /// The paper's reduced ODEs.
-    Ode,
-    /// The rapier rigid-body scene.
-    Engine,
-    /// Both, side by side, with their agreement.
-    Both,
-}
-
 /// Why a command did not succeed.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// Bad input: a scene value, a flag, an unwritable path. Exit code 2; nothing written.
+    #[error("{0}")]
     BadInput(String),
     /// The run failed (non-finite state, solver failure) after writing what it had. Exit 1.
+    #[error("{0}")]
     RunFailed(String),
 }
 
@@ -181,6 +176,50 @@ impl From<SceneError> for CliError {
     fn from(e: SceneError) -> Self {
         CliError::BadInput(e.to_string())
     }
+}
+
+/// Run a motion's command on its loaded `scene`: refuse what cannot run, check the output
+/// paths, run the pipeline ([`motion::run`]), print the model's figures, each solver's
+/// summary and their agreement, then write the CSVs and recordings and report a failed run.
+pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
+    let unavailable = scene.engine_unavailable();
+    if let (SolverChoice::Engine, Some(why)) = (args.solver, unavailable) {
+        return Err(CliError::BadInput(format!("--solver engine: {why}")));
+    }
+    args.check_outputs(scene)?;
+    let runs = motion::run(scene, args.solver);
+    say(&scene.model_summary());
+    if let Some(o) = &runs.ode {
+        say("[ode]\n");
+        say(&scene.summary(o));
+    }
+    if let (true, Some(why)) = (args.runs_engine(), unavailable) {
+        say(&format!("[engine: skipped — {why}]\n"));
+    }
+    if let Some(e) = &runs.engine {
+        say(&format!(
+            "[engine: rapier, {} steps of {:.3e} s]\n",
+            e.stats.steps,
+            e.stats.step.unwrap_or(f64::NAN)
+        ));
+        say(&scene.summary(e));
+    }
+    if let (Some(o), Some(e)) = (&runs.ode, &runs.engine) {
+        say(&agreement_summary(scene, o, e));
+    }
+    for outcome in runs.outcomes() {
+        write_csv(args, &outcome.trajectory)?;
+    }
+    write_recordings(
+        args,
+        scene,
+        runs.ode.as_ref().map(|o| &o.trajectory),
+        runs.engine.as_ref().map(|e| &e.trajectory),
+    )?;
+    for outcome in runs.outcomes() {
+        failure(&outcome.trajectory)?;
+    }
+    Ok(())
 }
 
 /// Turn a command's result into its message on stderr and its exit code.
@@ -267,25 +306,16 @@ pub fn failure<S: Sample>(trajectory: &Trajectory<S>) -> Result<(), CliError> {
     }
 }
 
-/// The engine step a run uses, s: `--dt` or the scene's `run.engine_dt`, else `default`.
-pub fn engine_settings(
-    run: &crate::scene::RunSettings,
-    default: f64,
-) -> crate::engine::EngineSettings {
-    crate::engine::EngineSettings::new(run.engine_dt.unwrap_or(default))
-}
-
 /// The last lines of a `--solver both` summary: how far the two solvers' trajectories
 /// are apart, and each one's frequency and first-integral drift.
-pub fn agreement_summary<S: Sample>(
-    ode: &Trajectory<S>,
-    engine: &Trajectory<S>,
-    frequency: [Option<f64>; 2],
-    drift: [f64; 2],
-    drift_unit: &str,
+pub fn agreement_summary<M: Motion>(
+    scene: &M,
+    ode: &Outcome<M::Sample>,
+    engine: &Outcome<M::Sample>,
 ) -> String {
     use std::fmt::Write;
-    let a = crate::analysis::agreement(ode, engine);
+    let (o, e) = (&ode.trajectory, &engine.trajectory);
+    let a = crate::analysis::agreement(o, e);
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -297,7 +327,7 @@ pub fn agreement_summary<S: Sample>(
         "  largest position error:       {:.3e} m at t = {:.4} s",
         a.max_position_error, a.at
     );
-    let _ = match frequency {
+    let _ = match [scene.frequency(o), scene.frequency(e)] {
         [Some(fo), Some(fe)] => writeln!(
             out,
             "  frequency:                    ode {fo:.6} Hz, engine {fe:.6} Hz (error {:.2e} Hz)",
@@ -310,9 +340,12 @@ pub fn agreement_summary<S: Sample>(
     };
     let _ = writeln!(
         out,
-        "  first-integral drift:         ode {:.2e}, engine {:.2e} {drift_unit}",
-        drift[0], drift[1]
+        "  first-integral drift:         ode {:.2e}, engine {:.2e} {}",
+        scene.first_integral_drift(o),
+        scene.first_integral_drift(e),
+        M::FIRST_INTEGRAL
     );
+    out.push_str(&scene.agreement_details(ode, engine));
     out
 }
 
@@ -320,19 +353,29 @@ pub fn agreement_summary<S: Sample>(
 #[derive(Debug, Clone, PartialEq)]
 pub struct NumberList(pub Vec<f64>);
 
+/// A flag value that does not parse; clap shows it with the flag's name.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct FlagError(pub String);
+
 /// Parse a comma-separated list of exactly `count` finite numbers (for `--ic`).
-pub fn parse_list(text: &str, count: usize, names: &str) -> Result<NumberList, String> {
+pub fn parse_list(text: &str, count: usize, names: &str) -> Result<NumberList, FlagError> {
     let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
-    let values = values
-        .map_err(|_| format!("expected {count} comma-separated numbers {names}, got \"{text}\""))?;
+    let values = values.map_err(|_| {
+        FlagError(format!(
+            "expected {count} comma-separated numbers {names}, got \"{text}\""
+        ))
+    })?;
     if values.len() != count {
-        return Err(format!(
+        return Err(FlagError(format!(
             "expected {count} comma-separated numbers {names}, got {}",
             values.len()
-        ));
+        )));
     }
     if values.iter().any(|v| !v.is_finite()) {
-        return Err(format!("expected finite numbers {names}, got \"{text}\""));
+        return Err(FlagError(format!(
+            "expected finite numbers {names}, got \"{text}\""
+        )));
     }
     Ok(NumberList(values))
 }

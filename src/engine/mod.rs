@@ -11,6 +11,7 @@
 //! so the step actually used is `sample_dt / n` with `n = ceil(sample_dt / dt)` — never
 //! larger than asked for, and every sample lands exactly on a step.
 
+pub mod driver;
 pub mod shake;
 pub mod strand;
 pub mod vibrate;
@@ -81,15 +82,6 @@ pub mod defaults {
     pub const WHIRL_DT: f64 = 1e-3 / 4.0;
     /// Vibrate (§3.3).
     pub const VIBRATE_DT: f64 = 1e-3 / 4.0;
-}
-
-/// What an engine run did besides its samples.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EngineStats {
-    /// rapier steps taken.
-    pub steps: usize,
-    /// The step used, s.
-    pub dt: f64,
 }
 
 /// A rapier world set up for these scenes: the given gravity, step `dt` and substeps, no

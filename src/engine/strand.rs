@@ -122,11 +122,8 @@ impl Strand {
     }
 }
 
-/// Eq. (2): tension k{ℓ − ℓ₀}₊ of a strand of stiffness k (N/m), natural length ℓ₀ and
-/// length ℓ (m), N.
-pub fn tension(stiffness: f64, natural_length: f64, length: f64) -> f64 {
-    stiffness * (length - natural_length).max(0.0)
-}
+/// Eq. (2), from the model: see [`crate::model::strand_tension`].
+pub use crate::model::strand_tension as tension;
 
 /// Builder of a [`Strand`]: stiffness and natural length first, then its two ends.
 #[derive(Debug, Clone, PartialEq)]
@@ -232,10 +229,7 @@ impl StrandSet {
     pub fn potential(&self) -> f64 {
         self.strands
             .iter()
-            .map(|s| {
-                let e = s.extension().max(0.0);
-                0.5 * s.stiffness * e * e
-            })
+            .map(|s| crate::model::strand_energy(s.stiffness, s.natural_length, s.length))
             .sum()
     }
 }

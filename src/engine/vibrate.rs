@@ -5,24 +5,19 @@
 //! Only webs of finitely many strands exist here: the continuum web of the appendix
 //! (eq. 23) is a closed-form force, not strands, and stays ODE-only.
 
+use super::driver::{self, EngineScene, Finish, Stepping};
 use super::strand::{StrandBuilder, StrandSet};
-use super::{EngineSettings, EngineStats, Vector, sample_count};
+use super::{EngineSettings, Vector};
 use crate::model::vibrate::{StrandWeb, VibrateInitial};
-use crate::trajectory::{RunEnd, Solver, Trajectory, VibrateSample};
+use crate::outcome::Outcome;
+use crate::trajectory::{RunEnd, VibrateSample};
 use rapier3d_f64::parry::mass_properties::MassProperties;
-use rapier3d_f64::prelude::{ColliderBuilder, LockedAxes, RigidBodyBuilder};
+use rapier3d_f64::prelude::{
+    ColliderBuilder, LockedAxes, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+};
 
 /// Radius of the spider's collider, m (it touches nothing; it is there to be drawn).
 pub const BODY_RADIUS: f64 = 0.005;
-
-/// An engine run of the vibrating spider.
-#[derive(Debug, Clone)]
-pub struct VibrateEngineRun {
-    /// Samples at `sample_dt` (solver: engine).
-    pub trajectory: Trajectory<VibrateSample>,
-    /// Steps and step size.
-    pub stats: EngineStats,
-}
 
 /// Run the vibrate scene on `web` from `initial` to `t_end`, sampling every `sample_dt`.
 pub fn run(
@@ -31,89 +26,90 @@ pub fn run(
     t_end: f64,
     sample_dt: f64,
     settings: &EngineSettings,
-) -> VibrateEngineRun {
-    let per_sample = settings.steps_per_sample(sample_dt);
-    let dt = settings.effective_dt(sample_dt);
-    let mut world = super::world([0.0; 3], dt, settings.substeps);
-    let m = web.mass;
-    let body = world.insert_body(
-        RigidBodyBuilder::dynamic()
-            .translation(Vector::new(initial.x, initial.y, 0.0))
-            .locked_axes(LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED)
-            .additional_mass_properties(MassProperties::new(
-                Vector::ZERO,
-                m,
-                Vector::splat(0.4 * m * BODY_RADIUS * BODY_RADIUS),
-            ))
-            .can_sleep(false),
-    );
-    world.insert_collider(ColliderBuilder::ball(BODY_RADIUS).density(0.0), Some(body));
-    let mut strands = StrandSet::new();
-    for (j, &[zx, zy]) in web.anchors.iter().enumerate() {
-        strands.insert(
-            StrandBuilder::new(web.stiffness[j], web.natural_length)
-                .world_anchor1([zx, zy, 0.0])
-                .body_anchor2(body, [0.0; 3])
-                .build(),
-        );
-    }
-    let half = if settings.half_kick { 0.5 * dt } else { 0.0 };
-    strands.apply(&mut world.bodies);
-    // Leapfrog start (see engine::shake): v(−dt/2) = v(0) − (dt/2) F(X₀)/m.
-    let f0 = world.bodies[body].user_force();
-    world.bodies[body].set_linvel(
-        Vector::new(initial.vx, initial.vy, 0.0) - f0 * (half / m),
-        true,
-    );
+) -> Outcome<VibrateSample> {
+    driver::run(t_end, sample_dt, settings, |stepping| {
+        VibrateWorld::new(web, initial, stepping)
+    })
+}
 
-    let count = sample_count(t_end, sample_dt);
-    let mut samples = Vec::with_capacity(count);
-    samples.push(VibrateSample {
-        t: 0.0,
-        x: initial.x,
-        y: initial.y,
-        vx: initial.vx,
-        vy: initial.vy,
-        taut: strands.taut_count() as f64,
-    });
-    let mut steps = 0usize;
-    let mut end = RunEnd::Completed;
-    'run: for k in 1..count {
-        if let Some(stopped) = super::interruption(k, sample_dt) {
-            end = stopped;
-            break 'run;
+/// The vibrating spider's world: the body on its strands.
+struct VibrateWorld {
+    world: PhysicsWorld,
+    body: RigidBodyHandle,
+    strands: StrandSet,
+    mass: f64,
+    stepping: Stepping,
+}
+
+impl VibrateWorld {
+    fn new(web: &StrandWeb, initial: &VibrateInitial, stepping: Stepping) -> Self {
+        let mut world = super::world([0.0; 3], stepping.dt, stepping.substeps);
+        let m = web.mass;
+        let body = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(initial.x, initial.y, 0.0))
+                .linvel(Vector::new(initial.vx, initial.vy, 0.0))
+                .locked_axes(LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED)
+                .additional_mass_properties(MassProperties::new(
+                    Vector::ZERO,
+                    m,
+                    Vector::splat(0.4 * m * BODY_RADIUS * BODY_RADIUS),
+                ))
+                .can_sleep(false),
+        );
+        world.insert_collider(ColliderBuilder::ball(BODY_RADIUS).density(0.0), Some(body));
+        let mut strands = StrandSet::new();
+        for (j, &[zx, zy]) in web.anchors.iter().enumerate() {
+            strands.insert(
+                StrandBuilder::new(web.stiffness[j], web.natural_length)
+                    .world_anchor1([zx, zy, 0.0])
+                    .body_anchor2(body, [0.0; 3])
+                    .build(),
+            );
         }
-        for _ in 0..per_sample {
-            world.step();
-            steps += 1;
-            // Forces for the next step, measured where the body is now.
-            strands.apply(&mut world.bodies);
-            if !world.bodies[body].translation().is_finite() {
-                end = RunEnd::Failed {
-                    t: steps as f64 * dt,
-                    reason: "the body's position became non-finite".into(),
-                };
-                break 'run;
-            }
+        strands.apply(&mut world.bodies);
+        Self {
+            world,
+            body,
+            strands,
+            mass: m,
+            stepping,
         }
-        let b = &world.bodies[body];
-        let (p, v) = (b.translation(), b.linvel() + b.user_force() * (half / m));
-        samples.push(VibrateSample {
-            t: k as f64 * sample_dt,
+    }
+}
+
+impl EngineScene for VibrateWorld {
+    type Sample = VibrateSample;
+    fn world(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+    fn body(&self) -> RigidBodyHandle {
+        self.body
+    }
+    fn initial_acceleration(&mut self) -> Vector {
+        self.world.bodies[self.body].user_force() / self.mass
+    }
+    fn after_step(&mut self, _t: f64) {
+        // Forces for the next step, measured where the body is now.
+        self.strands.apply(&mut self.world.bodies);
+    }
+    fn sample(&mut self, t: f64) -> VibrateSample {
+        let b = &self.world.bodies[self.body];
+        // The stored velocity is the half-step one; half a kick gives v(t).
+        let (p, v) = (
+            b.translation(),
+            b.linvel() + b.user_force() * (self.stepping.half / self.mass),
+        );
+        VibrateSample {
+            t,
             x: p.x,
             y: p.y,
             vx: v.x,
             vy: v.y,
-            taut: strands.taut_count() as f64,
-        });
+            taut: self.strands.taut_count() as f64,
+        }
     }
-    VibrateEngineRun {
-        trajectory: Trajectory {
-            solver: Solver::Engine,
-            sample_dt,
-            samples,
-            end,
-        },
-        stats: EngineStats { steps, dt },
+    fn finish(&mut self, _end: &RunEnd) -> Finish {
+        Finish::default()
     }
 }

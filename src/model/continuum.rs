@@ -126,7 +126,7 @@ impl ContinuumWeb {
                 let angle = 2.0 * PI * j as f64 / n as f64;
                 let (zx, zy) = (p * angle.cos() - r, p * angle.sin());
                 let length = zx.hypot(zy);
-                k_strand * (length - l0).max(0.0) * zx / length
+                super::strand_tension(k_strand, l0, length) * zx / length
             })
             .sum()
     }

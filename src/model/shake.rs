@@ -6,10 +6,12 @@
 //! (ẋ = 0), where x is continuous (eq. 14).
 
 use crate::ode::{self, EventAction, Events, OdeEnd, OdeSettings, State};
+use crate::outcome::{Event, Outcome, SolverStats};
 use crate::trajectory::{RunEnd, ShakeSample, Solver, Trajectory};
 
 /// The spider's rule for choosing its leg angle from the direction of the swing (§3.1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Strategy {
     /// φ₋ while ẋ < 0, φ₊ while ẋ > 0 (spider on the right of the web): the amplitude grows
     /// by 2h(sin φ₊ − sin φ₋) each cycle (eq. 29).
@@ -73,6 +75,15 @@ impl ShakeParams {
     pub fn strand_length(&self, x: f64, phi: f64) -> f64 {
         let (h, z0) = (self.leg_length, self.anchor_height);
         (x - h * phi.sin()).hypot(z0 - h * phi.cos())
+    }
+
+    /// Eq. (2) with eq. (5): tension k{ℓ − ℓ₀}₊ of each of the two strands, N.
+    pub fn tension(&self, x: f64, phi: f64) -> f64 {
+        super::strand_tension(
+            self.stiffness,
+            self.natural_length,
+            self.strand_length(x, phi),
+        )
     }
 
     /// Eq. (9): the web's force m ẍ on the body, N. Both strands pull; the model assumes
@@ -260,6 +271,32 @@ pub fn solve(
     t_end: f64,
     settings: &OdeSettings,
 ) -> ShakeRun {
+    let outcome = solve_outcome(params, initial, t_end, settings);
+    let switches = outcome
+        .switches()
+        .iter()
+        .map(|s| Switch {
+            t: s.t,
+            x: s.position[0],
+            phi_before: s.phi_before,
+            phi_after: s.phi_after,
+        })
+        .collect();
+    ShakeRun {
+        trajectory: outcome.trajectory,
+        switches,
+    }
+}
+
+/// [`solve`] as the pipeline's [`Outcome`]: the trajectory, the solver's statistics, and
+/// the events — every switch, and the halt of the damping strategy.
+pub fn solve_outcome(
+    params: &ShakeParams,
+    initial: &ShakeInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+) -> Outcome<ShakeSample> {
+    let started = std::time::Instant::now();
     let first = params.first_direction(initial);
     let halted_at_start = first.is_none();
     let direction = first.unwrap_or(1.0);
@@ -280,6 +317,7 @@ pub fn solve(
             events: Vec::new(),
             end: OdeEnd::Stopped { t: 0.0, y: y0 },
             steps: 0,
+            rhs_evaluations: 0,
         }
     } else {
         let p = *params;
@@ -331,14 +369,39 @@ pub fn solve(
         }
         other => other.run_end(),
     };
-    ShakeRun {
+    let mut outcome_events: Vec<Event> = events
+        .switches
+        .iter()
+        .map(|s| {
+            Event::Switch(crate::outcome::Switch {
+                t: s.t,
+                position: [s.x, 0.0, 0.0],
+                phi_before: s.phi_before,
+                phi_after: s.phi_after,
+            })
+        })
+        .collect();
+    if let RunEnd::Halted { t, position } = end {
+        outcome_events.push(Event::Halt {
+            t,
+            position: [position, 0.0, 0.0],
+        });
+    }
+    Outcome {
         trajectory: Trajectory {
             solver: Solver::Ode,
             sample_dt: settings.sample_dt,
             samples,
             end,
         },
-        switches: events.switches,
+        stats: SolverStats {
+            steps: run.steps,
+            rhs_evaluations: Some(run.rhs_evaluations),
+            step: None,
+            constraint_drift: None,
+            wall_time: started.elapsed().as_secs_f64(),
+        },
+        events: outcome_events,
     }
 }
 

@@ -3,6 +3,7 @@
 
 use crate::model::continuum::ContinuumWeb;
 use crate::ode::{self, EventAction, Events, OdeSettings, State};
+use crate::outcome::{Event, Outcome, SolverStats};
 use crate::trajectory::{Solver, Trajectory, VibrateSample};
 use std::f64::consts::{PI, TAU};
 
@@ -57,7 +58,11 @@ impl StrandWeb {
 
     /// Tension k_j {|Z_j − X| − ℓ₀}₊ of strand j, N (eq. 2); exactly zero when slack.
     pub fn tension(&self, j: usize, x: f64, y: f64) -> f64 {
-        self.stiffness[j] * (self.strand_length(j, x, y) - self.natural_length).max(0.0)
+        super::strand_tension(
+            self.stiffness[j],
+            self.natural_length,
+            self.strand_length(j, x, y),
+        )
     }
 
     /// Eq. (15): the web's force on the body at (x, y), N.
@@ -65,7 +70,7 @@ impl StrandWeb {
         let mut f = [0.0, 0.0];
         for (j, &[zx, zy]) in self.anchors.iter().enumerate() {
             let length = (zx - x).hypot(zy - y);
-            let tension = self.stiffness[j] * (length - self.natural_length).max(0.0);
+            let tension = super::strand_tension(self.stiffness[j], self.natural_length, length);
             if tension > 0.0 {
                 f[0] += tension * (zx - x) / length;
                 f[1] += tension * (zy - y) / length;
@@ -85,8 +90,11 @@ impl StrandWeb {
     pub fn potential(&self, x: f64, y: f64) -> f64 {
         (0..self.strand_count())
             .map(|j| {
-                let stretch = (self.strand_length(j, x, y) - self.natural_length).max(0.0);
-                0.5 * self.stiffness[j] * stretch * stretch
+                super::strand_energy(
+                    self.stiffness[j],
+                    self.natural_length,
+                    self.strand_length(j, x, y),
+                )
             })
             .sum()
     }
@@ -217,6 +225,19 @@ pub fn solve(
     t_end: f64,
     settings: &OdeSettings,
 ) -> Trajectory<VibrateSample> {
+    solve_outcome(web, initial, t_end, settings).trajectory
+}
+
+/// [`solve`] as the pipeline's [`Outcome`]: the trajectory, the solver's statistics, and
+/// every strand going slack or taut (for the continuum web, the slack arc appearing or
+/// vanishing: strand 0).
+pub fn solve_outcome(
+    web: &Web,
+    initial: &VibrateInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+) -> Outcome<VibrateSample> {
+    let started = std::time::Instant::now();
     let mass = web.mass();
     let y0 = State::<4>::new(initial.x, initial.y, initial.vx, initial.vy);
     let run = ode::integrate(
@@ -244,10 +265,27 @@ pub fn solve(
         })
         .collect();
     let end = run.end.run_end();
-    Trajectory {
-        solver: Solver::Ode,
-        sample_dt: settings.sample_dt,
-        samples,
-        end,
+    Outcome {
+        trajectory: Trajectory {
+            solver: Solver::Ode,
+            sample_dt: settings.sample_dt,
+            samples,
+            end,
+        },
+        stats: SolverStats {
+            steps: run.steps,
+            rhs_evaluations: Some(run.rhs_evaluations),
+            step: None,
+            constraint_drift: None,
+            wall_time: started.elapsed().as_secs_f64(),
+        },
+        events: run
+            .events
+            .iter()
+            .map(|e| Event::Strand {
+                t: e.t,
+                strand: e.index,
+            })
+            .collect(),
     }
 }

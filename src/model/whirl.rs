@@ -6,7 +6,8 @@
 //! and the body's position relative to the pivot in Cartesian coordinates with the leg's
 //! tension as a Lagrange multiplier, which has no singularity. Both share [`WhirlParams`].
 
-use crate::ode::{self, NoEvents, OdeSettings, State};
+use crate::ode::{self, EventAction, Events, OdeSettings, State};
+use crate::outcome::{Contact, Event, Outcome, SolverStats};
 use crate::trajectory::{Solver, Trajectory, WhirlSample};
 use nalgebra::{Matrix4, Vector3};
 use std::f64::consts::PI;
@@ -39,6 +40,36 @@ impl WhirlParams {
     pub fn pivot(&self, t: f64) -> [f64; 2] {
         let psi = self.omega * t;
         [self.pivot_radius * psi.cos(), self.pivot_radius * psi.sin()]
+    }
+
+    /// Pivot velocity Ṗ = (−bω sin ωt, bω cos ωt, 0), m/s.
+    pub fn pivot_velocity(&self, t: f64) -> [f64; 2] {
+        let (s, c) = (self.omega * t).sin_cos();
+        let speed = self.pivot_radius * self.omega;
+        [-speed * s, speed * c]
+    }
+
+    /// Pivot acceleration a_P = −ω²P, m/s².
+    pub fn pivot_acceleration(&self, t: f64) -> [f64; 3] {
+        let [px, py] = self.pivot(t);
+        let w2 = self.omega * self.omega;
+        [-w2 * px, -w2 * py, 0.0]
+    }
+
+    /// Acceleration the body feels relative to the pivot, besides the leg's pull, m/s²:
+    /// gravity −g ẑ and the inertial force −a_P of the pivot's circular motion,
+    /// a_P = −ω²P.
+    pub fn applied_relative_acceleration(&self, t: f64) -> Vector3<f64> {
+        let [px, py] = self.pivot(t);
+        let w2 = self.omega * self.omega;
+        Vector3::new(w2 * px, w2 * py, -self.gravity)
+    }
+
+    /// The leg's pull per unit length λ, 1/s², that keeps |r| = ℓ for the body at r = C − P
+    /// moving at ṙ relative to the pivot under `applied` (from d²|r|²/dt² = 0):
+    /// λ = −(|ṙ|² + r·applied)/|r|². The body's relative acceleration is applied + λr.
+    pub fn leg_pull(r: &Vector3<f64>, v: &Vector3<f64>, applied: &Vector3<f64>) -> f64 {
+        -(v.norm_squared() + r.dot(applied)) / r.norm_squared()
     }
 
     /// Eq. (30): the body's position (x, y, z), m, from the angles at time t.
@@ -77,12 +108,8 @@ impl WhirlParams {
     pub fn cartesian_rhs(&self, t: f64, y: &State<6>) -> State<6> {
         let r = Vector3::new(y[0], y[1], y[2]);
         let v = Vector3::new(y[3], y[4], y[5]);
-        let [px, py] = self.pivot(t);
-        // Pivot acceleration a_P = −ω² P; the body feels −a_P in the pivot's frame.
-        let w2 = self.omega * self.omega;
-        let applied = Vector3::new(w2 * px, w2 * py, -self.gravity);
-        let lambda = -(v.norm_squared() + r.dot(&applied)) / r.norm_squared();
-        let a = applied + lambda * r;
+        let applied = self.applied_relative_acceleration(t);
+        let a = applied + Self::leg_pull(&r, &v, &applied) * r;
         State::<6>::new(v[0], v[1], v[2], a[0], a[1], a[2])
     }
 
@@ -280,7 +307,94 @@ pub fn solve(
     settings: &OdeSettings,
     formulation: Formulation,
 ) -> Trajectory<WhirlSample> {
+    solve_outcome(params, initial, t_end, settings, formulation).trajectory
+}
+
+/// The body crossing the plane of the web, z = 0 (the Cartesian formulation's r_z; the
+/// angles' −ℓ cos θ): located exactly, the integration restarted there.
+struct WebPlane {
+    /// Crossing times, s, and whether the body was going up.
+    crossings: Vec<(f64, bool)>,
+    /// Index of the state component whose sign is that of z, and its velocity's.
+    component: (usize, usize),
+    /// The angles formulation measures z as −ℓ cos θ.
+    angles: bool,
+}
+
+impl<const N: usize> Events<N> for WebPlane {
+    fn count(&self) -> usize {
+        1
+    }
+    fn value(&self, _: usize, _: f64, y: &State<N>) -> f64 {
+        if self.angles {
+            -y[self.component.0].cos()
+        } else {
+            y[self.component.0]
+        }
+    }
+    fn on_event(&mut self, _: usize, t: f64, y: &State<N>) -> EventAction<N> {
+        let rate = if self.angles {
+            y[self.component.0].sin() * y[self.component.1]
+        } else {
+            y[self.component.1]
+        };
+        self.crossings.push((t, rate > 0.0));
+        EventAction::Restart(*y)
+    }
+}
+
+/// The touches of the web from the located crossings of z = 0, with the highest sampled z
+/// of each (at least 0).
+fn contacts(crossings: &[(f64, bool)], samples: &[WhirlSample]) -> Vec<Contact> {
+    let mut contacts: Vec<Contact> = Vec::new();
+    for &(t, up) in crossings {
+        if up {
+            let at = samples
+                .iter()
+                .rev()
+                .find(|s| s.t <= t)
+                .map_or([0.0; 3], |s| s.position);
+            contacts.push(Contact {
+                start: t,
+                position: [at[0], at[1], 0.0],
+                end: None,
+                max_height: 0.0,
+            });
+        } else if let Some(last) = contacts.last_mut().filter(|c| c.end.is_none()) {
+            last.end = Some(t);
+        }
+    }
+    for c in &mut contacts {
+        let end = c.end.unwrap_or(f64::INFINITY);
+        c.max_height = samples
+            .iter()
+            .filter(|s| s.t >= c.start && s.t <= end)
+            .map(|s| s.position[2])
+            .fold(0.0, f64::max);
+    }
+    contacts
+}
+
+/// [`solve`] as the pipeline's [`Outcome`]: the trajectory, the solver's statistics, and
+/// every touch of the web plane z = 0 (Figure 4c's question), its times located exactly.
+pub fn solve_outcome(
+    params: &WhirlParams,
+    initial: &WhirlInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+    formulation: Formulation,
+) -> Outcome<WhirlSample> {
+    let started = std::time::Instant::now();
     let p = *params;
+    let mut plane = WebPlane {
+        crossings: Vec::new(),
+        component: match formulation {
+            Formulation::Angles => (0, 1),
+            Formulation::Cartesian => (2, 5),
+        },
+        angles: formulation == Formulation::Angles,
+    };
+    let mut stats = SolverStats::default();
     let (samples, end) = match formulation {
         Formulation::Angles => {
             let y0 = State::<4>::new(
@@ -298,9 +412,10 @@ pub fn solve(
                 y0,
                 t_end,
                 settings,
-                &mut NoEvents,
+                &mut plane,
             );
-            let samples = run
+            (stats.steps, stats.rhs_evaluations) = (run.steps, Some(run.rhs_evaluations));
+            let samples: Vec<WhirlSample> = run
                 .t
                 .iter()
                 .zip(&run.y)
@@ -328,9 +443,10 @@ pub fn solve(
                 y0,
                 t_end,
                 settings,
-                &mut NoEvents,
+                &mut plane,
             );
-            let samples = run
+            (stats.steps, stats.rhs_evaluations) = (run.steps, Some(run.rhs_evaluations));
+            let samples: Vec<WhirlSample> = run
                 .t
                 .iter()
                 .zip(&run.y)
@@ -353,11 +469,20 @@ pub fn solve(
             (samples, run.end.run_end())
         }
     };
-    Trajectory {
-        solver: Solver::Ode,
-        sample_dt: settings.sample_dt,
-        samples,
-        end,
+    let events = contacts(&plane.crossings, &samples)
+        .into_iter()
+        .map(Event::Contact)
+        .collect();
+    stats.wall_time = started.elapsed().as_secs_f64();
+    Outcome {
+        trajectory: Trajectory {
+            solver: Solver::Ode,
+            sample_dt: settings.sample_dt,
+            samples,
+            end,
+        },
+        stats,
+        events,
     }
 }
 

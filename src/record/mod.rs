@@ -187,24 +187,15 @@ impl<'a, S: Sample> RecordedRun<'a, S> {
         self.engine.is_some() && solver == Solver::Ode
     }
 
-    /// |engine − ODE| of the body position at the samples both have, m, with the sample
-    /// index; `None` without an engine trajectory. Both solvers sample at k · sample_dt;
-    /// pairs whose times differ (another `sample_dt`) are left out rather than compared.
+    /// |engine − ODE| of the body position at the samples both have, m, with the engine
+    /// sample's index; `None` without an engine trajectory. Samples are paired by time
+    /// ([`crate::analysis::position_errors`]).
     pub fn position_error(&self) -> Option<Vec<(usize, f64)>> {
         let engine = self.engine?;
-        let tolerance = 1e-6 * engine.sample_dt.min(self.ode.sample_dt);
         Some(
-            engine
-                .samples
-                .iter()
-                .zip(&self.ode.samples)
-                .enumerate()
-                .filter(|(_, (e, o))| (e.time() - o.time()).abs() <= tolerance)
-                .map(|(k, (e, o))| {
-                    let (a, b) = (e.position(), o.position());
-                    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-                    (k, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
-                })
+            crate::analysis::position_errors(self.ode, engine)
+                .into_iter()
+                .map(|(k, _, e)| (k, e))
                 .collect(),
         )
     }

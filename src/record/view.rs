@@ -171,7 +171,7 @@ impl View<ShakeSample> for ShakeScene {
         let body = [s.x, 0.0, 0.0];
         let upper = [tip_x, 0.0, tip_z];
         let lower = [tip_x, 0.0, -tip_z];
-        let tension = p.stiffness * (p.strand_length(s.x, s.phi) - p.natural_length).max(0.0);
+        let tension = p.tension(s.x, s.phi);
         Pose {
             body,
             legs: vec![[body, upper], [body, lower]],
@@ -199,7 +199,7 @@ impl View<ShakeSample> for ShakeScene {
     }
     fn series(&self, s: &ShakeSample) -> Vec<f64> {
         let p = &self.params;
-        let tension = p.stiffness * (p.strand_length(s.x, s.phi) - p.natural_length).max(0.0);
+        let tension = p.tension(s.x, s.phi);
         vec![p.energy(s.x, s.vx, s.phi), tension, tension]
     }
 }
@@ -367,7 +367,11 @@ impl View<VibrateSample> for VibrateScene {
                     Strand {
                         anchor,
                         end: body,
-                        tension: c.stiffness * (length - c.natural_length).max(0.0),
+                        tension: crate::model::strand_tension(
+                            c.stiffness,
+                            c.natural_length,
+                            length,
+                        ),
                     }
                 })
                 .collect(),

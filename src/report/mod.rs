@@ -6,13 +6,11 @@ pub mod plot;
 pub mod sweeps;
 
 use crate::analysis;
-use crate::engine::{self, EngineSettings};
 use crate::model::continuum::{ContinuumWeb, ForceEvaluation};
-use crate::model::shake::{self, ShakeRun};
-use crate::model::vibrate;
-use crate::model::whirl::{self, Formulation};
+use crate::motion::{self, Motion, SolverChoice};
+use crate::outcome::Outcome;
 use crate::record;
-use crate::scene::{self, Overrides, ShakeScene, VibrateScene, WhirlScene};
+use crate::scene::{Overrides, ShakeScene, VibrateScene, WhirlScene};
 use crate::trajectory::{RunEnd, Sample, ShakeSample, Trajectory, VibrateSample, WhirlSample};
 use plot::{Panel, Series, Style};
 use std::fmt::Write;
@@ -45,89 +43,31 @@ fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
 
-fn shake_runs(name: &str) -> Result<(ShakeScene, ShakeRun, Runs<ShakeSample>), String> {
-    let s = scene::load_shake(
+/// A figure scene, its ODE outcome, and its runs for the plots.
+type FigureRuns<M> = (
+    M,
+    Outcome<<M as Motion>::Sample>,
+    Runs<<M as Motion>::Sample>,
+);
+
+/// Load `scenes/<name>.toml` and run it through the pipeline with both solvers (the
+/// engine where it runs the scene); returns the scene, the ODE's outcome, and the runs.
+fn figure_runs<M: Motion>(name: &str) -> Result<FigureRuns<M>, String> {
+    let s = M::load(
         Some(&scenes_dir().join(format!("{name}.toml"))),
         &Overrides::default(),
     )
     .map_err(|e| e.to_string())?;
-    let run = shake::solve(&s.params, &s.initial, s.run.t_end, &s.run.ode());
-    let settings = EngineSettings::new(s.run.engine_dt.unwrap_or(engine::defaults::SHAKE_DT));
-    let engine = engine::shake::run(
-        &s.params,
-        &s.initial,
-        s.run.t_end,
-        s.run.sample_dt,
-        &settings,
-    )
-    .trajectory;
+    let outcomes = motion::run(&s, SolverChoice::Both);
+    let ode = outcomes
+        .ode
+        .ok_or_else(|| format!("{name}: the ODE did not run"))?;
     let runs = Runs {
         name: name.into(),
-        ode: run.trajectory.clone(),
-        engine: Some(engine),
+        ode: ode.trajectory.clone(),
+        engine: outcomes.engine.map(|e| e.trajectory),
     };
-    Ok((s, run, runs))
-}
-
-fn whirl_runs(name: &str) -> Result<(WhirlScene, Runs<WhirlSample>), String> {
-    let s = scene::load_whirl(
-        Some(&scenes_dir().join(format!("{name}.toml"))),
-        &Overrides::default(),
-    )
-    .map_err(|e| e.to_string())?;
-    let ode = whirl::solve(
-        &s.params,
-        &s.initial,
-        s.run.t_end,
-        &s.run.ode(),
-        Formulation::Cartesian,
-    );
-    let settings = EngineSettings::new(s.run.engine_dt.unwrap_or(engine::defaults::WHIRL_DT));
-    let engine = engine::whirl::run(
-        &s.params,
-        &s.initial,
-        s.run.t_end,
-        s.run.sample_dt,
-        &settings,
-    )
-    .trajectory;
-    Ok((
-        s,
-        Runs {
-            name: name.into(),
-            ode,
-            engine: Some(engine),
-        },
-    ))
-}
-
-fn vibrate_runs(name: &str) -> Result<(VibrateScene, Runs<VibrateSample>), String> {
-    let s = scene::load_vibrate(
-        Some(&scenes_dir().join(format!("{name}.toml"))),
-        &Overrides::default(),
-    )
-    .map_err(|e| e.to_string())?;
-    let ode = vibrate::solve(&s.web, &s.initial, s.run.t_end, &s.run.ode());
-    // The continuum web has no strands for the engine; it stays ODE-only.
-    let engine = match &s.web {
-        vibrate::Web::Strands(web) => {
-            let settings =
-                EngineSettings::new(s.run.engine_dt.unwrap_or(engine::defaults::VIBRATE_DT));
-            Some(
-                engine::vibrate::run(web, &s.initial, s.run.t_end, s.run.sample_dt, &settings)
-                    .trajectory,
-            )
-        }
-        vibrate::Web::Continuum(_) => None,
-    };
-    Ok((
-        s,
-        Runs {
-            name: name.into(),
-            ode,
-            engine,
-        },
-    ))
+    Ok((s, ode, runs))
 }
 
 fn col<S: Sample>(t: &Trajectory<S>, name: &str) -> Vec<f64> {
@@ -141,19 +81,9 @@ fn scaled(v: &[f64], factor: f64) -> Vec<f64> {
 /// Engine−ODE position error against time, for the error panels.
 fn error_series<S: Sample>(runs: &Runs<S>, color: plotters::style::RGBColor) -> Option<Series> {
     let engine = runs.engine.as_ref()?;
-    let points = runs
-        .ode
-        .samples
-        .iter()
-        .zip(&engine.samples)
-        .map(|(a, b)| {
-            let (pa, pb) = (a.position(), b.position());
-            (
-                a.time(),
-                ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2))
-                    .sqrt(),
-            )
-        })
+    let points = analysis::position_errors(&runs.ode, engine)
+        .into_iter()
+        .map(|(_, t, e)| (t, e))
         .collect();
     Some(Series {
         label: runs.name.clone(),
@@ -166,9 +96,9 @@ fn error_series<S: Sample>(runs: &Runs<S>, color: plotters::style::RGBColor) -> 
 fn figure2(
     dir: &Path,
     pump: &Runs<ShakeSample>,
-    pump_run: &ShakeRun,
+    pump_run: &Outcome<ShakeSample>,
     damp: &Runs<ShakeSample>,
-    damp_run: &ShakeRun,
+    damp_run: &Outcome<ShakeSample>,
 ) -> Result<(), String> {
     let mut panels = Vec::new();
     for (runs, run, title) in [
@@ -195,7 +125,7 @@ fn figure2(
                 Style::Thin,
             ));
         }
-        let sx: Vec<f64> = run.switches.iter().map(|s| s.x * 1e3).collect();
+        let sx: Vec<f64> = run.switches().iter().map(|s| s.position[0] * 1e3).collect();
         series.push(Series::new(
             "switch of φ (ẋ = 0)",
             &sx,
@@ -526,17 +456,17 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
     let mut files = Vec::new();
 
     // Figures.
-    let (pump_scene, pump_run, pump) = shake_runs("fig2-pump")?;
-    let (_, damp_run, damp) = shake_runs("fig2-damp")?;
+    let (pump_scene, pump_run, pump) = figure_runs::<ShakeScene>("fig2-pump")?;
+    let (_, damp_run, damp) = figure_runs::<ShakeScene>("fig2-damp")?;
     figure2(dir, &pump, &pump_run, &damp, &damp_run)?;
     let whirls: Vec<Runs<WhirlSample>> = ["fig4a", "fig4b", "fig4c"]
         .iter()
-        .map(|n| whirl_runs(n).map(|r| r.1))
+        .map(|n| figure_runs::<WhirlScene>(n).map(|r| r.2))
         .collect::<Result<_, _>>()?;
     figure4(dir, &whirls)?;
     let vibrates: Vec<Runs<VibrateSample>> = ["fig5a", "fig5b"]
         .iter()
-        .map(|n| vibrate_runs(n).map(|r| r.1))
+        .map(|n| figure_runs::<VibrateScene>(n).map(|r| r.2))
         .collect::<Result<_, _>>()?;
     figure5(dir, &vibrates)?;
     continuum_figure(dir)?;

@@ -1,0 +1,199 @@
+//! In-plane vibration (§2.3, §3.3, Figure 5, appendix A) as a [`Motion`]: the body on N
+//! radial strands that pull only when stretched, or on the continuum web.
+
+use super::Motion;
+use crate::analysis;
+use crate::engine;
+use crate::model::vibrate::{self, StrandWeb, Web};
+use crate::ode::OdeSettings;
+use crate::outcome::Outcome;
+use crate::scene::{self, Overrides, RunSettings, SceneError, VibrateScene};
+use crate::trajectory::{Trajectory, VibrateSample};
+use std::fmt::Write;
+use std::path::Path;
+
+impl Motion for VibrateScene {
+    type Sample = VibrateSample;
+    const COMMAND: &'static str = "vibrate";
+    const ENGINE_DT: f64 = engine::defaults::VIBRATE_DT;
+    const FIRST_INTEGRAL: &'static str = "(energy, relative)";
+
+    fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError> {
+        scene::load_vibrate(file, overrides)
+    }
+    fn run_settings(&self) -> &RunSettings {
+        &self.run
+    }
+    fn solve_ode(&self, settings: &OdeSettings) -> Outcome<VibrateSample> {
+        vibrate::solve_outcome(&self.web, &self.initial, self.run.t_end, settings)
+    }
+    fn engine_unavailable(&self) -> Option<&'static str> {
+        match self.web {
+            Web::Strands(_) => None,
+            Web::Continuum(_) => Some(
+                "the continuum web (--strings inf, eq. 23) is a closed-form force with no strands to simulate; it is ODE-only (use --solver ode, or a finite --strings N)",
+            ),
+        }
+    }
+    /// The strand web on the engine. Callers check [`Motion::engine_unavailable`] first;
+    /// the continuum web has no engine form, and gives an empty failed run.
+    fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<VibrateSample> {
+        match &self.web {
+            Web::Strands(web) => engine::vibrate::run(
+                web,
+                &self.initial,
+                self.run.t_end,
+                self.run.sample_dt,
+                settings,
+            ),
+            Web::Continuum(_) => Outcome::new(
+                Trajectory {
+                    solver: crate::trajectory::Solver::Engine,
+                    sample_dt: self.run.sample_dt,
+                    samples: Vec::new(),
+                    end: crate::trajectory::RunEnd::Failed {
+                        t: 0.0,
+                        reason: self.engine_unavailable().unwrap_or_default().into(),
+                    },
+                },
+                Default::default(),
+            ),
+        }
+    }
+
+    /// The small-oscillation frequency of eq. (16), or the continuum web's of eqs.
+    /// (37)–(38).
+    fn model_summary(&self) -> String {
+        let mut out = String::new();
+        let web = &self.web;
+        let description = match web {
+            Web::Strands(w) => format!("{} strands", w.strand_count()),
+            Web::Continuum(_) => "continuum web".to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "vibrate {} ({description}, initial (x, ẋ, y, ẏ) = ({}, {}, {}, {}), {} s)",
+            self.name,
+            self.initial.x,
+            self.initial.vx,
+            self.initial.y,
+            self.initial.vy,
+            self.run.t_end
+        );
+        match web {
+            Web::Strands(w) if is_regular(w) && w.strand_count() >= 3 => {
+                let a = w.anchors[0][0].hypot(w.anchors[0][1]) - w.natural_length;
+                let _ = writeln!(
+                    out,
+                    "  small-oscillation frequency (16): {:.4} Hz",
+                    StrandWeb::regular_frequency(
+                        w.strand_count(),
+                        w.mass,
+                        w.stiffness[0],
+                        w.natural_length,
+                        a
+                    )
+                );
+            }
+            Web::Continuum(c) => {
+                let _ = writeln!(
+                    out,
+                    "  small-r frequency √A/2π (37): {:.4} Hz; radial frequency about a circular orbit √A/π: {:.4} Hz",
+                    c.small_r_rate().sqrt() / std::f64::consts::TAU,
+                    c.radial_frequency()
+                );
+            }
+            _ => {}
+        }
+        out
+    }
+
+    /// Frequency, orbit class, taut strands, energy drift.
+    fn summary(&self, outcome: &Outcome<VibrateSample>) -> String {
+        let mut out = String::new();
+        let trajectory = &outcome.trajectory;
+        let web = &self.web;
+        let col = |name: &str| trajectory.column(name).unwrap_or_default();
+        let (t, x, y, vx, vy, taut) = (
+            trajectory.times(),
+            col("x"),
+            col("y"),
+            col("vx"),
+            col("vy"),
+            col("taut"),
+        );
+        for (name, q, v) in [("x", &x, &vx), ("y", &y, &vy)] {
+            if let Some(f) = analysis::frequency(&analysis::turning_points(&t, q, v)) {
+                let _ = writeln!(out, "  frequency in {name}:              {f:.4} Hz");
+            }
+        }
+        let (class, reversals) = analysis::orbit_class(&x, &y, &vx, &vy);
+        let _ = writeln!(
+            out,
+            "  orbit class:                  {} (angular momentum about the centre changes sign {reversals} times)",
+            class.name()
+        );
+        let (lo, hi) = taut
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let _ = if matches!(web, Web::Continuum(_)) {
+            writeln!(
+                out,
+                "  taut fraction of the hoop:    between {lo:.4} and {hi:.4}"
+            )
+        } else {
+            writeln!(out, "  taut strands:                 between {lo} and {hi}")
+        };
+        let e0 = trajectory
+            .samples
+            .first()
+            .map_or(0.0, |s| web.energy(s.x, s.y, s.vx, s.vy));
+        let _ = writeln!(
+            out,
+            "  energy drift:                 {:.2e} (relative to {e0:.4e} J)",
+            self.first_integral_drift(trajectory)
+        );
+        out
+    }
+
+    /// Frequency of y between its maxima, Hz.
+    fn frequency(&self, trajectory: &Trajectory<VibrateSample>) -> Option<f64> {
+        let col = |name: &str| trajectory.column(name).unwrap_or_default();
+        analysis::frequency(&analysis::turning_points(
+            &trajectory.times(),
+            &col("y"),
+            &col("vy"),
+        ))
+    }
+
+    /// Largest relative change of the energy along a run.
+    fn first_integral_drift(&self, trajectory: &Trajectory<VibrateSample>) -> f64 {
+        let energy: Vec<f64> = trajectory
+            .samples
+            .iter()
+            .map(|s| self.web.energy(s.x, s.y, s.vx, s.vy))
+            .collect();
+        let e0 = energy.first().copied().unwrap_or(0.0);
+        analysis::drift(&energy) / e0.abs().max(f64::MIN_POSITIVE)
+    }
+}
+
+/// True when `web` is the regular N-gon of equal strands that eq. (16) describes.
+fn is_regular(web: &StrandWeb) -> bool {
+    let n = web.strand_count();
+    let regular = StrandWeb::regular(
+        n,
+        web.mass,
+        web.stiffness[0],
+        web.natural_length,
+        web.anchors[0][0].hypot(web.anchors[0][1]) - web.natural_length,
+    );
+    regular
+        .anchors
+        .iter()
+        .zip(&web.anchors)
+        .all(|(a, b)| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12)
+        && web.stiffness.iter().all(|k| *k == web.stiffness[0])
+}

@@ -1,0 +1,188 @@
+//! The whirl (§3.2, Figure 4) as a [`Motion`]: a spherical pendulum whose pivot circles at
+//! radius b with angular speed ω.
+
+use super::Motion;
+use crate::analysis;
+use crate::engine;
+use crate::model::whirl::{self, Formulation};
+use crate::ode::OdeSettings;
+use crate::outcome::Outcome;
+use crate::scene::{self, Overrides, RunSettings, SceneError, WhirlScene};
+use crate::trajectory::{Solver, Trajectory, WhirlSample};
+use std::fmt::Write;
+use std::path::Path;
+
+impl Motion for WhirlScene {
+    type Sample = WhirlSample;
+    const COMMAND: &'static str = "whirl";
+    const ENGINE_DT: f64 = engine::defaults::WHIRL_DT;
+    const FIRST_INTEGRAL: &'static str = "J/kg (Jacobi integral)";
+
+    fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError> {
+        scene::load_whirl(file, overrides)
+    }
+    fn run_settings(&self) -> &RunSettings {
+        &self.run
+    }
+    fn solve_ode(&self, settings: &OdeSettings) -> Outcome<WhirlSample> {
+        whirl::solve_outcome(
+            &self.params,
+            &self.initial,
+            self.run.t_end,
+            settings,
+            Formulation::Cartesian,
+        )
+    }
+    fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<WhirlSample> {
+        engine::whirl::run(
+            &self.params,
+            &self.initial,
+            self.run.t_end,
+            self.run.sample_dt,
+            settings,
+        )
+    }
+
+    /// The relative equilibria θ± with their stability and the fold of eq. (33).
+    fn model_summary(&self) -> String {
+        let mut out = String::new();
+        let p = &self.params;
+        let _ = writeln!(
+            out,
+            "whirl {} (ω = {} rad/s, ℓ = {} m, b = {} m, g = {} m/s², {} s)",
+            self.name, p.omega, p.leg_length, p.pivot_radius, p.gravity, self.run.t_end
+        );
+        for (label, zeta, root) in [
+            ("θ₊ (ζ = 0):", 0.0, p.theta_plus()),
+            ("θ₋ (ζ = π):", std::f64::consts::PI, p.theta_minus()),
+        ] {
+            let _ = match root {
+                Some(theta) => {
+                    let rate = p.growth_rate(theta, zeta);
+                    writeln!(
+                        out,
+                        "  {label}   {theta:.6} rad, growth rate {rate:.3e} 1/s ({})",
+                        stability(rate)
+                    )
+                }
+                None => writeln!(
+                    out,
+                    "  {label}   none in its interval (ω = 0, or b = 0 for ζ = π)"
+                ),
+            };
+        }
+        let _ = match p.fold_omega_formula() {
+            Some(fold) => writeln!(
+                out,
+                "  fold of eq. (33): ω = {fold:.4} rad/s (formula), extra pair present now: {}",
+                !p.fold_pair().is_empty()
+            ),
+            None => writeln!(
+                out,
+                "  fold of eq. (33): none — with b ≥ ℓ the ζ = π pair never exists"
+            ),
+        };
+        out
+    }
+
+    /// θ range, height (web contacts), Jacobi drift; for the engine also the leg joint's
+    /// drift and the web sensor's contacts.
+    fn summary(&self, outcome: &Outcome<WhirlSample>) -> String {
+        let mut out = String::new();
+        let p = &self.params;
+        let trajectory = &outcome.trajectory;
+        let samples = &trajectory.samples;
+        let (lo, hi) = samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+                (a.min(s.theta), b.max(s.theta))
+            });
+        let _ = writeln!(out, "  θ range:      [{lo:.4}, {hi:.4}] rad");
+        let z_max = samples
+            .iter()
+            .map(|s| s.position[2])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let above: Vec<&WhirlSample> = samples.iter().filter(|s| s.position[2] > 0.0).collect();
+        let _ = writeln!(
+            out,
+            "  highest z:    {:.5} m ({})",
+            z_max,
+            if above.is_empty() {
+                "never reaches the web plane z = 0".to_string()
+            } else {
+                format!(
+                    "z > 0 in {} samples from t = {:.3} s: the body would touch the web",
+                    above.len(),
+                    above[0].t
+                )
+            }
+        );
+        let start = samples
+            .first()
+            .map_or(0.0, |s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot));
+        let _ = writeln!(
+            out,
+            "  Jacobi integral drift: {:.2e} J/kg (of {start:.4e})",
+            self.first_integral_drift(trajectory)
+        );
+        if trajectory.solver == Solver::Engine {
+            if let Some(drift) = outcome.stats.constraint_drift {
+                let _ = writeln!(
+                    out,
+                    "  leg (spherical joint) drift:  {drift:.2e} m largest |length − ℓ|"
+                );
+            }
+            let contacts = outcome.contacts();
+            let _ = writeln!(
+                out,
+                "  web sensor contacts:          {}",
+                if contacts.is_empty() {
+                    "none (never reaches z = 0)".to_string()
+                } else {
+                    contacts.len().to_string()
+                }
+            );
+            for c in contacts.iter().take(10) {
+                let _ = writeln!(
+                    out,
+                    "    touches at t = {:.4} s, (x, y) = ({:.4}, {:.4}) m, up to z = {:.2e} m, leaves {}",
+                    c.start,
+                    c.position[0],
+                    c.position[1],
+                    c.max_height,
+                    c.end
+                        .map(|t| format!("at t = {t:.4} s"))
+                        .unwrap_or_else(|| "after the run".into())
+                );
+            }
+        }
+        out
+    }
+
+    /// Frequency of θ between its maxima, Hz.
+    fn frequency(&self, trajectory: &Trajectory<WhirlSample>) -> Option<f64> {
+        let t = trajectory.times();
+        let theta: Vec<f64> = trajectory.samples.iter().map(|s| s.theta).collect();
+        let rate: Vec<f64> = trajectory.samples.iter().map(|s| s.theta_dot).collect();
+        analysis::frequency(&analysis::turning_points(&t, &theta, &rate))
+    }
+
+    /// Largest change of the Jacobi integral along a run, J/kg.
+    fn first_integral_drift(&self, trajectory: &Trajectory<WhirlSample>) -> f64 {
+        let p = &self.params;
+        let values: Vec<f64> = trajectory
+            .samples
+            .iter()
+            .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
+            .collect();
+        analysis::drift(&values)
+    }
+}
+
+fn stability(growth_rate: f64) -> &'static str {
+    if growth_rate < 1e-6 {
+        "linearly stable: a centre"
+    } else {
+        "unstable"
+    }
+}
