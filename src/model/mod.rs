@@ -4,4 +4,5 @@
 pub mod continuum;
 pub mod shake;
 pub mod vibrate;
+pub mod web3d;
 pub mod whirl;
