@@ -475,7 +475,10 @@ fn energy_with_gravity_and_the_force_is_minus_the_gradient_of_the_potential() {
         .map(|s| p.energy(s.position, s.velocity, s.phi))
         .collect();
     let scale = energy.iter().fold(0.0f64, |m, e| m.max(e.abs()));
-    eprintln!("gravity: relative energy drift {:.2e}", analysis::drift(&energy) / scale);
+    eprintln!(
+        "gravity: relative energy drift {:.2e}",
+        analysis::drift(&energy) / scale
+    );
     assert!(analysis::drift(&energy) / scale < 1e-9);
 }
 

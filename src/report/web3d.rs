@@ -1,0 +1,778 @@
+//! §4's open question, measured: "the competition between in plane and out of plane
+//! motion" on the web in three dimensions (src/model/web3d.rs, docs/web3d.md).
+//!
+//! (a) Passive: the paper's legs (h = 0.025 m, eq. 25) at a fixed posture φ = 0 on regular
+//! N-gon webs (N = 3, 4, 6) over a range of pre-stretch a; the body starts in one motion
+//! (in the plane, or along the normal) with 10⁻³ of that energy in the other, and we record
+//! the largest share of the linearised mode energy the other motion ever holds. The linear
+//! frequency ratio f_n/f_∥ = √(2s/(2s + ℓ₀)), s = a − h, is the same for every N, so the
+//! grid is uniform in that ratio and a follows from it.
+//! (b) Active: §3.1's pump (φ₊ = 30°, φ₋ = 0) on the same webs, undamped, from a 1 mm
+//! normal swing with a 1 µm in-plane seed, for a fixed number of linear normal periods (the
+//! swing grows by eq. 29's 2h sin φ₊ per cycle, to Figure 2's ~10 cm and beyond): how far
+//! the in-plane motion grows.
+//!
+//! Pure computation: runs in parallel (rayon), returns the markdown and writes a PNG and the
+//! raw CSV; every number in the prose is computed from the runs.
+
+use super::plot::{self, Panel, Series, Style};
+use crate::model::web3d::{self, Web3dInitial, Web3dLinear, Web3dParams, Web3dStrategy};
+use crate::ode::OdeSettings;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::io;
+use std::path::Path;
+
+/// Webs of the sweep: numbers of strands.
+pub const STRINGS: [usize; 3] = [3, 4, 6];
+/// Energy of the seeded motion as a fraction of the main one at t = 0.
+pub const SEED_FRACTION: f64 = 1e-3;
+/// Leg length h, m (eq. 25).
+const LEG: f64 = 0.025;
+/// Mass m, kg (eq. 36).
+const MASS: f64 = 0.2e-3;
+/// Natural length ℓ₀, m (eq. 36).
+const NATURAL_LENGTH: f64 = 0.17;
+/// In-plane direction of the main or seeded in-plane displacement: 20° from x, off every
+/// strand and every symmetry axis of the three webs.
+const IN_PLANE_ANGLE_DEG: f64 = 20.0;
+/// In-plane displacement seeded in the active runs, m.
+const ACTIVE_SEED: f64 = 1e-6;
+/// Normal start of the active runs (Figure 2's), m.
+const ACTIVE_START: f64 = 1e-3;
+/// In-plane growth above which the report calls the in-plane motion excited.
+const EXCITED_GROWTH: f64 = 10.0;
+
+/// Sizes of the sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Web3dSizes {
+    /// Frequency ratios f_n/f_∥ on the grid.
+    pub ratios: usize,
+    /// Duration of each passive run, s.
+    pub passive_t_end: f64,
+    /// Duration of each active run, in periods of the linear normal motion at φ₋.
+    pub active_periods: f64,
+}
+
+impl Web3dSizes {
+    /// The committed report's grid.
+    pub fn full() -> Self {
+        Self {
+            ratios: 16,
+            passive_t_end: 10.0,
+            active_periods: 8.0,
+        }
+    }
+    /// A small grid for CI and tests.
+    pub fn quick() -> Self {
+        Self {
+            ratios: 4,
+            passive_t_end: 2.0,
+            active_periods: 4.0,
+        }
+    }
+}
+
+/// Which motion a passive run starts in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// In the plane, with a small normal perturbation.
+    InPlane,
+    /// Along the normal, with a small in-plane perturbation.
+    Normal,
+}
+
+impl Start {
+    fn name(self) -> &'static str {
+        match self {
+            Start::InPlane => "in-plane",
+            Start::Normal => "normal",
+        }
+    }
+}
+
+/// Amplitudes of the main motion, m: small (every strand stays taut), intermediate, and the
+/// leg-span of §3.3 (strands go slack in the slack webs; half Figure 2's normal swing).
+pub const AMPLITUDES: [f64; 3] = [1e-3, 2e-2, 5e-2];
+
+/// One passive run's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassiveCell {
+    /// Strands N.
+    pub strings: usize,
+    /// Pre-stretch a, m.
+    pub stretch: f64,
+    /// Linear ratio f_n/f_∥ (measured from the linearisation of the model).
+    pub ratio: f64,
+    /// Which motion it starts in.
+    pub start: Start,
+    /// Amplitude of the main motion, m.
+    pub amplitude: f64,
+    /// Largest share E_other/(E_∥ + E_n) over the run.
+    pub transfer: f64,
+    /// Strand slack/taut transitions during the run.
+    pub slack_events: usize,
+}
+
+/// One active run's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveCell {
+    /// Strands N.
+    pub strings: usize,
+    /// Pre-stretch a, m.
+    pub stretch: f64,
+    /// Linear ratio f_n/f_∥ at φ₋.
+    pub ratio: f64,
+    /// Largest in-plane displacement over the seed.
+    pub growth: f64,
+    /// Largest in-plane share of the mode energy.
+    pub in_plane_share: f64,
+    /// Largest normal excursion, m.
+    pub normal_amplitude: f64,
+}
+
+/// Pre-stretch a giving the linear ratio r at posture 0: s = ℓ₀ r²/(2(1 − r²)), a = s + h.
+pub fn stretch_for_ratio(ratio: f64) -> f64 {
+    let r2 = ratio * ratio;
+    NATURAL_LENGTH * r2 / (2.0 * (1.0 - r2)) + LEG
+}
+
+fn web(n: usize, stretch: f64, strategy: Web3dStrategy) -> Web3dParams {
+    Web3dParams::regular(
+        n,
+        MASS,
+        18.0 * PI * 1e-2,
+        NATURAL_LENGTH,
+        stretch,
+        LEG,
+        30f64.to_radians(),
+        0.0,
+        strategy,
+    )
+}
+
+fn settings() -> OdeSettings {
+    // rtol 1e-9: positions good to ~1e-8 m of a 1–20 mm motion (docs/validation.md), far
+    // below the 10⁻³ seed whose growth is measured.
+    OdeSettings {
+        rtol: 1e-9,
+        atol: 1e-12,
+        ..OdeSettings::default()
+    }
+}
+
+fn ratio_grid(n: usize) -> Vec<f64> {
+    // 0.25 … 0.8 covers a from just above h (slack-prone) to a very tense web; it holds the
+    // 1:3, 1:2 and 2:3 ratios.
+    let (lo, hi) = (0.25, 0.8);
+    if n <= 1 {
+        return vec![lo];
+    }
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+fn in_plane_direction() -> [f64; 2] {
+    let (s, c) = IN_PLANE_ANGLE_DEG.to_radians().sin_cos();
+    [c, s]
+}
+
+/// Largest share of the mode energy in the in-plane (`true`) or normal motion over a run.
+fn largest_share(lin: &Web3dLinear, run: &web3d::Web3dRun, in_plane: bool) -> f64 {
+    run.trajectory
+        .samples
+        .iter()
+        .map(|s| {
+            let (e_in, e_n) = lin.energies(s.position, s.velocity);
+            let total = e_in + e_n;
+            if total > 0.0 {
+                if in_plane { e_in / total } else { e_n / total }
+            } else {
+                0.0
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+fn passive(n: usize, ratio: f64, start: Start, amplitude: f64, t_end: f64) -> PassiveCell {
+    let stretch = stretch_for_ratio(ratio);
+    let params = web(n, stretch, Web3dStrategy::None);
+    let lin = params.linearise(0.0);
+    let measured_ratio = lin.out_of_plane_frequency() / params.in_plane_frequency(0.0);
+    let [dx, dy] = in_plane_direction();
+    let k = &lin.stiffness;
+    let k_in = k[(0, 0)] * dx * dx + 2.0 * k[(0, 1)] * dx * dy + k[(1, 1)] * dy * dy;
+    let k_n = k[(2, 2)];
+    // The main displacement A; the other one with SEED_FRACTION of its energy, ½K δ².
+    let (d_in, d_n) = match start {
+        Start::InPlane => (amplitude, amplitude * (SEED_FRACTION * k_in / k_n).sqrt()),
+        Start::Normal => (amplitude * (SEED_FRACTION * k_n / k_in).sqrt(), amplitude),
+    };
+    let x0 = lin.equilibrium;
+    let initial = Web3dInitial {
+        position: [x0[0] + d_in * dx, x0[1] + d_in * dy, x0[2] + d_n],
+        velocity: [0.0; 3],
+        phi: 0.0,
+    };
+    let run = web3d::solve(&params, &initial, t_end, &settings());
+    PassiveCell {
+        strings: n,
+        stretch,
+        ratio: measured_ratio,
+        start,
+        amplitude,
+        transfer: largest_share(&lin, &run, start == Start::Normal),
+        slack_events: run.slack_events,
+    }
+}
+
+fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
+    let stretch = stretch_for_ratio(ratio);
+    let params = web(n, stretch, Web3dStrategy::Pump);
+    let lin = params.linearise(params.phi_minus);
+    let t_end = periods / lin.out_of_plane_frequency();
+    let [dx, dy] = in_plane_direction();
+    let x0 = lin.equilibrium;
+    let initial = Web3dInitial {
+        position: [
+            x0[0] + ACTIVE_SEED * dx,
+            x0[1] + ACTIVE_SEED * dy,
+            x0[2] + ACTIVE_START,
+        ],
+        velocity: [0.0; 3],
+        phi: 0.0,
+    };
+    let run = web3d::solve(&params, &initial, t_end, &settings());
+    let samples = &run.trajectory.samples;
+    let in_plane = samples
+        .iter()
+        .map(|s| (s.position[0] - x0[0]).hypot(s.position[1] - x0[1]))
+        .fold(0.0, f64::max);
+    let normal = samples
+        .iter()
+        .map(|s| (s.position[2] - x0[2]).abs())
+        .fold(0.0, f64::max);
+    ActiveCell {
+        strings: n,
+        stretch,
+        ratio: lin.out_of_plane_frequency() / params.in_plane_frequency(params.phi_minus),
+        growth: in_plane / ACTIVE_SEED,
+        in_plane_share: largest_share(&lin, &run, true),
+        normal_amplitude: normal,
+    }
+}
+
+/// The measured sweep.
+#[derive(Debug, Clone)]
+pub struct Web3dSweep {
+    /// Passive runs.
+    pub passive: Vec<PassiveCell>,
+    /// Active runs.
+    pub active: Vec<ActiveCell>,
+}
+
+/// Run the sweep (parallel over all runs).
+pub fn sweep(sizes: &Web3dSizes) -> Web3dSweep {
+    let ratios = ratio_grid(sizes.ratios);
+    let mut jobs = Vec::new();
+    for &n in &STRINGS {
+        for &r in &ratios {
+            for start in [Start::InPlane, Start::Normal] {
+                for amplitude in AMPLITUDES {
+                    jobs.push((n, r, start, amplitude));
+                }
+            }
+        }
+    }
+    let passive = jobs
+        .par_iter()
+        .map(|&(n, r, start, a)| passive(n, r, start, a, sizes.passive_t_end))
+        .collect();
+    let active_jobs: Vec<(usize, f64)> = STRINGS
+        .iter()
+        .flat_map(|&n| ratios.iter().map(move |&r| (n, r)))
+        .collect();
+    let active = active_jobs
+        .par_iter()
+        .map(|&(n, r)| active(n, r, sizes.active_periods))
+        .collect();
+    Web3dSweep { passive, active }
+}
+
+fn passive_csv(cells: &[PassiveCell]) -> String {
+    let mut out =
+        String::from("strings,stretch,ratio,start,amplitude,largest_other_share,slack_events\n");
+    for c in cells {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{}",
+            c.strings,
+            c.stretch,
+            c.ratio,
+            c.start.name(),
+            c.amplitude,
+            c.transfer,
+            c.slack_events
+        );
+    }
+    out
+}
+
+fn active_csv(cells: &[ActiveCell]) -> String {
+    let mut out =
+        String::from("strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude\n");
+    for c in cells {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{}",
+            c.strings, c.stretch, c.ratio, c.growth, c.in_plane_share, c.normal_amplitude
+        );
+    }
+    out
+}
+
+fn figure(path: &Path, sweep: &Web3dSweep) -> Result<(), String> {
+    let mut panels = Vec::new();
+    for (start, title) in [
+        (Start::InPlane, "started in the plane: largest normal share"),
+        (
+            Start::Normal,
+            "started along the normal: largest in-plane share",
+        ),
+    ] {
+        let mut series = Vec::new();
+        for (i, &n) in STRINGS.iter().enumerate() {
+            for (style, amplitude) in [(Style::Thin, AMPLITUDES[1]), (Style::Line, AMPLITUDES[2])] {
+                let cells: Vec<&PassiveCell> = sweep
+                    .passive
+                    .iter()
+                    .filter(|c| c.strings == n && c.start == start && c.amplitude == amplitude)
+                    .collect();
+                let x: Vec<f64> = cells.iter().map(|c| c.ratio).collect();
+                let y: Vec<f64> = cells.iter().map(|c| c.transfer).collect();
+                series.push(Series::new(
+                    &format!("N = {n}, {} mm", amplitude * 1e3),
+                    &x,
+                    &y,
+                    plot::PALETTE[i],
+                    style,
+                ));
+            }
+        }
+        panels.push(Panel {
+            title: title.into(),
+            x_label: "linear ratio f_n / f_in".into(),
+            y_label: "share of mode energy".into(),
+            series,
+            reference_lines: vec![(SEED_FRACTION, "seed".into())],
+            log_y: true,
+            ..Panel::default()
+        });
+    }
+    let mut series = Vec::new();
+    for (i, &n) in STRINGS.iter().enumerate() {
+        let cells: Vec<&ActiveCell> = sweep.active.iter().filter(|c| c.strings == n).collect();
+        let x: Vec<f64> = cells.iter().map(|c| c.ratio).collect();
+        let y: Vec<f64> = cells.iter().map(|c| c.growth.max(1e-3)).collect();
+        series.push(Series::new(
+            &format!("N = {n}"),
+            &x,
+            &y,
+            plot::PALETTE[i],
+            Style::Line,
+        ));
+    }
+    panels.push(Panel {
+        title: "pumping along the normal: in-plane growth".into(),
+        x_label: "linear ratio f_n / f_in".into(),
+        y_label: "largest in-plane displacement / seed".into(),
+        series,
+        reference_lines: vec![(1.0, "seed".into()), (EXCITED_GROWTH, "excited".into())],
+        log_y: true,
+        ..Panel::default()
+    });
+    let mut series = Vec::new();
+    for (i, &n) in STRINGS.iter().enumerate() {
+        let mut cells: Vec<&PassiveCell> = sweep
+            .passive
+            .iter()
+            .filter(|c| c.strings == n && c.start == Start::InPlane && c.amplitude == AMPLITUDES[0])
+            .collect();
+        cells.sort_by(|a, b| a.stretch.total_cmp(&b.stretch));
+        let x: Vec<f64> = cells.iter().map(|c| c.stretch * 1e3).collect();
+        let y: Vec<f64> = cells.iter().map(|c| c.ratio).collect();
+        let style = if i == 0 { Style::Line } else { Style::Markers };
+        series.push(Series::new(
+            &format!("N = {n}"),
+            &x,
+            &y,
+            plot::PALETTE[i],
+            style,
+        ));
+    }
+    panels.push(Panel {
+        title: "linear frequency ratio against pre-stretch (h = 25 mm)".into(),
+        x_label: "pre-stretch a (mm)".into(),
+        y_label: "f_n / f_in".into(),
+        series,
+        reference_lines: vec![
+            (1.0 / 3.0, "1:3".into()),
+            (0.5, "1:2".into()),
+            (2.0 / 3.0, "2:3".into()),
+        ],
+        ..Panel::default()
+    });
+    plot::render(path, &panels, 2, (640, 480))
+}
+
+/// A positive number with three significant digits, in plain or exponent notation.
+fn short(x: f64) -> String {
+    if !(1e-2..1e4).contains(&x.abs()) {
+        format!("{x:.2e}")
+    } else if x.abs() >= 100.0 {
+        format!("{x:.0}")
+    } else if x.abs() >= 10.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.2}")
+    }
+}
+
+/// Median of a non-empty list.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+fn markdown(sweep: &Web3dSweep, sizes: &Web3dSizes, prefix: &str) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "### In-plane against out-of-plane motion (§4)\n\n![web3d]({prefix}web3d-competition.png)\n"
+    );
+    let _ = writeln!(
+        md,
+        "The web in three dimensions (docs/web3d.md): regular N-gon webs of eq. (36)'s strands \
+         with the legs of eq. (25) (h = 25 mm). Passive runs hold the posture at φ = 0 for {} s; \
+         the body starts {} mm from the equilibrium in the plane (20° from x) or along \
+         the normal, with {} of that energy in the other motion; the measure is the largest \
+         share E_other/(E_in + E_n) of the linearised mode energies (docs/web3d.md) over the \
+         run. Active runs pump (§3.1: φ₊ = 30°, φ₋ = 0), undamped, for {} periods of the \
+         linear normal motion from a {} mm normal swing with a {} µm in-plane seed; the \
+         measure is the largest in-plane displacement over the seed. The grid is \
+         {} linear ratios f_n/f_in from 0.25 to 0.8 for N = 3, 4, 6 (a from {:.1} to {:.1} mm). \
+         The derivation (docs/web3d.md) predicts why exchange should be weak near the centre: \
+         a regular web has no cubic coupling between the two motions, f_n < f_in always, so an \
+         in-plane swing meets no parametric resonance, and a normal swing reaches the in-plane \
+         motion only through a quartic term, whose first tongue is at the ratio 1:2. \
+         Raw results: [{prefix}web3d-passive.csv]({prefix}web3d-passive.csv), \
+         [{prefix}web3d-active.csv]({prefix}web3d-active.csv).\n",
+        sizes.passive_t_end,
+        AMPLITUDES
+            .iter()
+            .map(|a| format!("{}", a * 1e3))
+            .collect::<Vec<_>>()
+            .join(", "),
+        SEED_FRACTION,
+        sizes.active_periods,
+        ACTIVE_START * 1e3,
+        ACTIVE_SEED * 1e6,
+        sizes.ratios,
+        stretch_for_ratio(0.25) * 1e3,
+        stretch_for_ratio(0.8) * 1e3,
+    );
+    // The table: for each web, start and amplitude, the largest share and where.
+    let _ = writeln!(
+        md,
+        "| N | start | amplitude | largest other share | at ratio | at a (mm) | median over the grid |\n|---|---|---|---|---|---|---|"
+    );
+    for &n in &STRINGS {
+        for start in [Start::InPlane, Start::Normal] {
+            for amplitude in AMPLITUDES {
+                let cells: Vec<&PassiveCell> = sweep
+                    .passive
+                    .iter()
+                    .filter(|c| c.strings == n && c.start == start && c.amplitude == amplitude)
+                    .collect();
+                let Some(best) = cells
+                    .iter()
+                    .max_by(|a, b| a.transfer.total_cmp(&b.transfer))
+                else {
+                    continue;
+                };
+                let _ = writeln!(
+                    md,
+                    "| {n} | {} | {} mm | {:.3} | {:.3} | {:.1} | {:.2e} |",
+                    start.name(),
+                    amplitude * 1e3,
+                    best.transfer,
+                    best.ratio,
+                    best.stretch * 1e3,
+                    median(cells.iter().map(|c| c.transfer).collect())
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n| N | largest in-plane growth (pumping) | at ratio | ratios with growth > {} | largest normal swing (mm) |\n|---|---|---|---|---|",
+        EXCITED_GROWTH
+    );
+    for &n in &STRINGS {
+        let cells: Vec<&ActiveCell> = sweep.active.iter().filter(|c| c.strings == n).collect();
+        let Some(best) = cells.iter().max_by(|a, b| a.growth.total_cmp(&b.growth)) else {
+            continue;
+        };
+        let excited = cells.iter().filter(|c| c.growth > EXCITED_GROWTH).count();
+        let swing = cells.iter().map(|c| c.normal_amplitude).fold(0.0, f64::max);
+        let _ = writeln!(
+            md,
+            "| {n} | {} | {:.3} | {excited} of {} | {:.0} |",
+            short(best.growth),
+            best.ratio,
+            cells.len(),
+            swing * 1e3
+        );
+    }
+    md.push('\n');
+    md.push_str(&conclusion(sweep));
+    md
+}
+
+/// Largest spread of the linear ratio across N at the same pre-stretch.
+fn ratio_spread(sweep: &Web3dSweep) -> f64 {
+    let mut worst: f64 = 0.0;
+    for c in &sweep.passive {
+        for d in &sweep.passive {
+            if c.stretch == d.stretch {
+                worst = worst.max((c.ratio - d.ratio).abs());
+            }
+        }
+    }
+    worst
+}
+
+fn conclusion(sweep: &Web3dSweep) -> String {
+    let mut text = String::from("**What the data support.** ");
+    let spread = ratio_spread(sweep);
+    let _ = write!(
+        text,
+        "The linear ratio f_n/f_in is the same for N = 3, 4 and 6 at the same pre-stretch \
+         (largest difference {spread:.1e}): both frequencies scale with N, so which web it is \
+         cannot change the linear resonance conditions, only the nonlinear terms. "
+    );
+    for (start, other) in [(Start::InPlane, "normal"), (Start::Normal, "in-plane")] {
+        for amplitude in AMPLITUDES {
+            let cells: Vec<&PassiveCell> = sweep
+                .passive
+                .iter()
+                .filter(|c| c.start == start && c.amplitude == amplitude)
+                .collect();
+            let Some(best) = cells
+                .iter()
+                .max_by(|a, b| a.transfer.total_cmp(&b.transfer))
+            else {
+                continue;
+            };
+            let above: Vec<&&PassiveCell> = cells
+                .iter()
+                .filter(|c| c.transfer > 10.0 * SEED_FRACTION)
+                .collect();
+            let where_above = if above.is_empty() {
+                String::new()
+            } else {
+                let list: Vec<String> = above
+                    .iter()
+                    .map(|c| format!("N = {} at ratio {:.3}", c.strings, c.ratio))
+                    .collect();
+                format!(" ({})", list.join(", "))
+            };
+            let _ = write!(
+                text,
+                "Started {} mm {}: the {other} share reached at most {:.3} (N = {}, ratio {:.3}), \
+                 and exceeded ten times its seed in {} of {} runs{where_above}. ",
+                amplitude * 1e3,
+                if start == Start::InPlane {
+                    "in the plane"
+                } else {
+                    "along the normal"
+                },
+                best.transfer,
+                best.strings,
+                best.ratio,
+                above.len(),
+                cells.len()
+            );
+        }
+    }
+    // Does the web matter? Compare the N's at each grid point, for the large amplitude.
+    let mut largest_gap = (0.0f64, 0usize, 0usize, 0.0f64);
+    for c in sweep
+        .passive
+        .iter()
+        .filter(|c| c.amplitude == AMPLITUDES[2])
+    {
+        for d in sweep.passive.iter().filter(|d| {
+            d.amplitude == c.amplitude
+                && d.start == c.start
+                && d.stretch == c.stretch
+                && d.strings > c.strings
+        }) {
+            let gap = (c.transfer.max(1e-300) / d.transfer.max(1e-300))
+                .log10()
+                .abs();
+            if gap > largest_gap.0 {
+                largest_gap = (gap, c.strings, d.strings, c.ratio);
+            }
+        }
+    }
+    let _ = write!(
+        text,
+        "At the {} mm amplitude the webs differ by up to a factor {} in the share moved \
+         (N = {} against N = {} at ratio {:.3}). ",
+        AMPLITUDES[2] * 1e3,
+        short(10f64.powf(largest_gap.0)),
+        largest_gap.1,
+        largest_gap.2,
+        largest_gap.3
+    );
+    // The pumped runs of different N at the same ratio: in units of the normal period the
+    // in-plane dynamics about the normal axis of a regular web is the same for every N
+    // (docs/web3d.md), so their spread measures the nonlinear in-plane terms.
+    let mut active_spread: f64 = 0.0;
+    for c in &sweep.active {
+        for d in sweep.active.iter().filter(|d| d.stretch == c.stretch) {
+            active_spread = active_spread.max((c.growth / d.growth - 1.0).abs());
+        }
+    }
+    let _ = write!(
+        text,
+        "Pumped along the normal, the in-plane growth of webs with different N at the same \
+         ratio agrees to {:.1} %: ",
+        100.0 * active_spread
+    );
+    let excited: Vec<&ActiveCell> = sweep
+        .active
+        .iter()
+        .filter(|c| c.growth > EXCITED_GROWTH)
+        .collect();
+    if excited.is_empty() {
+        let best = sweep.active.iter().map(|c| c.growth).fold(0.0, f64::max);
+        let _ = write!(
+            text,
+            "pumping did not excite the in-plane motion on any web of the grid (the seed grew \
+             at most {}-fold, below the {}-fold called excited here). ",
+            short(best),
+            EXCITED_GROWTH
+        );
+    } else {
+        let per_n: Vec<String> = STRINGS
+            .iter()
+            .map(|&n| {
+                let total = sweep.active.iter().filter(|c| c.strings == n).count();
+                let count = excited.iter().filter(|c| c.strings == n).count();
+                format!("N = {n}: {count} of {total}")
+            })
+            .collect();
+        let (lo, hi) = excited.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), c| {
+            (lo.min(c.ratio), hi.max(c.ratio))
+        });
+        let _ = write!(
+            text,
+            "pumping excited the in-plane motion (seed grown more than {}-fold) \
+             in some runs ({}), at linear ratios between {lo:.3} and {hi:.3}. ",
+            EXCITED_GROWTH,
+            per_n.join(", ")
+        );
+    }
+    text.push_str(
+        "These are single starts per web, direction and amplitude in an undamped point-mass \
+         model; they locate where exchange happens on \
+         this grid and do not measure how likely it is from arbitrary starts.\n",
+    );
+    text
+}
+
+/// Run the section into `out_dir`: the figure `web3d-competition.png`, the raw
+/// `web3d-passive.csv` and `web3d-active.csv`. Returns the markdown, whose links are
+/// relative to the parent of `out_dir` (the report's README beside `out_dir`).
+pub fn run(out_dir: &Path, quick: bool) -> Result<String, io::Error> {
+    let sizes = if quick {
+        Web3dSizes::quick()
+    } else {
+        Web3dSizes::full()
+    };
+    std::fs::create_dir_all(out_dir)?;
+    let sweep = sweep(&sizes);
+    std::fs::write(
+        out_dir.join("web3d-passive.csv"),
+        passive_csv(&sweep.passive),
+    )?;
+    std::fs::write(out_dir.join("web3d-active.csv"), active_csv(&sweep.active))?;
+    figure(&out_dir.join("web3d-competition.png"), &sweep).map_err(io::Error::other)?;
+    let prefix = out_dir
+        .file_name()
+        .map(|name| format!("{}/", name.to_string_lossy()))
+        .unwrap_or_default();
+    Ok(markdown(&sweep, &sizes, &prefix))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quick_section_writes_its_figure_and_data_and_says_what_it_measured() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("web3d");
+        let md = run(&out, true).unwrap();
+        let png = std::fs::read(out.join("web3d-competition.png")).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        let passive = std::fs::read_to_string(out.join("web3d-passive.csv")).unwrap();
+        let sizes = Web3dSizes::quick();
+        assert_eq!(
+            passive.lines().count(),
+            1 + STRINGS.len() * sizes.ratios * 2 * AMPLITUDES.len()
+        );
+        let active = std::fs::read_to_string(out.join("web3d-active.csv")).unwrap();
+        assert_eq!(active.lines().count(), 1 + STRINGS.len() * sizes.ratios);
+        assert!(md.contains("(web3d/web3d-competition.png)"));
+        assert!(md.contains("What the data support"));
+        // Every share is a share, and no seed vanishes.
+        for line in passive.lines().skip(1) {
+            let share: f64 = line.split(',').nth(5).unwrap().parse().unwrap();
+            assert!((0.5 * SEED_FRACTION..=1.0).contains(&share), "{line}");
+        }
+    }
+
+    /// Regenerates the committed full section: `cargo test --release --lib
+    /// report::web3d -- --ignored` writes docs/report/web3d/ and its section.md.
+    #[test]
+    #[ignore]
+    fn regenerate_the_full_section_in_docs_report_web3d() {
+        let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/report/web3d");
+        let started = std::time::Instant::now();
+        let md = run(&out, false).unwrap();
+        std::fs::write(out.join("section.md"), &md).unwrap();
+        eprintln!("full section in {:.1} s", started.elapsed().as_secs_f64());
+    }
+
+    #[test]
+    fn the_grid_hits_the_linear_ratios_it_asks_for() {
+        for r in [0.25, 0.5, 0.8] {
+            let params = web(3, stretch_for_ratio(r), Web3dStrategy::None);
+            let measured = params.out_of_plane_frequency(0.0) / params.in_plane_frequency(0.0);
+            assert!((measured - r).abs() < 1e-12, "{measured} vs {r}");
+        }
+    }
+}
