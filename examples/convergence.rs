@@ -1,7 +1,8 @@
 //! Convergence study of the engine against the ODE: error against engine step for every
 //! scene, as the markdown tables of docs/validation.md.
 //!
-//! Run: `cargo run --release --example convergence` (about a minute on 2 cores).
+//! Run: `cargo run --release --example convergence` (about a minute on 2 cores), or
+//! `... -- web3d` for some of the tables.
 //! The ODE reference is integrated at rtol = 1e-12, atol = 1e-14 on the same sample grid.
 
 use webdyn::analysis;
@@ -296,9 +297,81 @@ fn ablation_table() {
     println!();
 }
 
+/// The 3D web (web3d): §2.2's strand as a 3D web (pump, 0.5 s), the three-string web
+/// passive (3 s), pumping (1 s) and damping into sliding (2 s).
+fn web3d_tables() {
+    use webdyn::model::web3d::{self as web3d_model, Web3dInitial, Web3dParams, Web3dStrategy};
+    println!("### Web3d (the web in 3D)\n");
+    println!(
+        "| dt (s) | strand (2.2) pump 0.5 s: max position error (m) | order | passive 3 strands 3 s | order | pump 3 strands 1 s | order | damp 3 strands 2 s | order |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let paper = Web3dParams::paper();
+    let strand = Web3dParams {
+        anchors: vec![[0.0, 0.2, 0.0], [0.0, -0.2, 0.0]],
+        stiffness: vec![paper.stiffness[0]; 2],
+        natural_length: 0.1,
+        ..paper.clone()
+    };
+    let at = |position: [f64; 3]| Web3dInitial {
+        position,
+        velocity: [0.0; 3],
+        phi: 0.0,
+    };
+    let cases = [
+        (strand, at([0.0, 0.0, 0.001]), 0.5),
+        (
+            Web3dParams {
+                strategy: Web3dStrategy::None,
+                ..paper.clone()
+            },
+            at([0.02, 0.05, 0.001]),
+            3.0,
+        ),
+        (paper.clone(), at([0.02, 0.05, 0.001]), 1.0),
+        (
+            Web3dParams {
+                strategy: Web3dStrategy::Damp,
+                ..paper.clone()
+            },
+            at([0.02, 0.05, 0.02]),
+            2.0,
+        ),
+    ];
+    let references: Vec<_> = cases
+        .iter()
+        .map(|(p, ic, t)| web3d_model::solve(p, ic, *t, &reference()).trajectory)
+        .collect();
+    let mut errors = vec![Vec::new(); cases.len()];
+    for (i, n) in DIVISIONS.iter().enumerate() {
+        let settings = EngineSettings::new(SAMPLE_DT / *n as f64);
+        let mut row = format!("| {:.3e} |", SAMPLE_DT / *n as f64);
+        for (c, (p, ic, t)) in cases.iter().enumerate() {
+            let e = webdyn::engine::web3d::run(p, ic, *t, SAMPLE_DT, &settings);
+            let error = analysis::agreement(&references[c], &e.trajectory).max_position_error;
+            errors[c].push(error);
+            row.push_str(&format!(" {error:.2e} | {} |", order(&errors[c], i)));
+        }
+        println!("{row}");
+    }
+    println!();
+}
+
+/// All tables, or only those named on the command line (`shake whirl vibrate web3d
+/// ablation`).
 fn main() {
-    shake_tables();
-    whirl_tables();
-    vibrate_tables();
-    ablation_table();
+    let only: Vec<String> = std::env::args().skip(1).collect();
+    let wanted = |name: &str| only.is_empty() || only.iter().any(|o| o == name);
+    let tables: [(&str, fn()); 5] = [
+        ("shake", shake_tables),
+        ("whirl", whirl_tables),
+        ("vibrate", vibrate_tables),
+        ("web3d", web3d_tables),
+        ("ablation", ablation_table),
+    ];
+    for (name, table) in tables {
+        if wanted(name) {
+            table();
+        }
+    }
 }

@@ -10,6 +10,7 @@ fn exe(motion: Motion) -> &'static str {
         Motion::Shake => env!("CARGO_BIN_EXE_shake"),
         Motion::Whirl => env!("CARGO_BIN_EXE_whirl"),
         Motion::Vibrate => env!("CARGO_BIN_EXE_vibrate"),
+        Motion::Web3d => env!("CARGO_BIN_EXE_web3d"),
     }
 }
 
@@ -18,6 +19,7 @@ fn header(motion: Motion) -> &'static str {
         Motion::Shake => "t,x,vx,phi",
         Motion::Whirl => "t,x,y,z,theta,zeta,pivot_x,pivot_y",
         Motion::Vibrate => "t,x,y,vx,vy,taut",
+        Motion::Web3d => "t,x,y,z,vx,vy,vz,phi,taut",
     }
 }
 
@@ -66,6 +68,12 @@ fn every_shipped_scene_runs_and_writes_the_contract_csv() {
             }
             Motion::Vibrate => {
                 scene::load_vibrate(Some(&path), &Overrides::default())
+                    .unwrap()
+                    .run
+                    .t_end
+            }
+            Motion::Web3d => {
+                scene::load_web3d(Some(&path), &Overrides::default())
                     .unwrap()
                     .run
                     .t_end

@@ -6,6 +6,7 @@
 
 pub mod shake;
 pub mod vibrate;
+pub mod web3d;
 pub mod whirl;
 
 pub use crate::motion::SolverChoice;

@@ -15,6 +15,7 @@ pub mod driver;
 pub mod shake;
 pub mod strand;
 pub mod vibrate;
+pub mod web3d;
 pub mod whirl;
 
 use rapier3d_f64::prelude::{IntegrationParameters, PhysicsWorld};
@@ -82,6 +83,8 @@ pub mod defaults {
     pub const WHIRL_DT: f64 = 1e-3 / 4.0;
     /// Vibrate (§3.3).
     pub const VIBRATE_DT: f64 = 1e-3 / 4.0;
+    /// Web3d (§2.3 in 3D, §4).
+    pub const WEB3D_DT: f64 = 1e-3 / 4.0;
 }
 
 /// A rapier world set up for these scenes: the given gravity, step `dt` and substeps, no

@@ -12,6 +12,7 @@
 
 use crate::model::vibrate::StrandWeb;
 use crate::ode::{self, EventAction, Events, OdeEnd, OdeSettings, State};
+use crate::outcome::{Event, Outcome, SolverStats, Switch};
 use crate::trajectory::{RunEnd, Solver, Trajectory, Web3dSample};
 use nalgebra::{Matrix2, Matrix3, Vector3};
 use std::cell::Cell;
@@ -27,7 +28,8 @@ pub const NORMAL: [f64; 3] = [0.0, 0.0, 1.0];
 pub const REST_FRACTION: f64 = 1e-9;
 
 /// The spider's rule for its posture φ from the direction of the out-of-plane motion (§3.1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Web3dStrategy {
     /// φ₋ while v_n < 0, φ₊ while v_n > 0: pumps the out-of-plane motion, adding
     /// 2h(sin φ₊ − sin φ₋) to the amplitude each cycle on a web whose anchors lie in the
@@ -545,6 +547,8 @@ pub struct Web3dRun {
     pub slides: Vec<Web3dSlide>,
     /// Accepted solver steps.
     pub steps: usize,
+    /// Evaluations of the right-hand side.
+    pub rhs_evaluations: usize,
 }
 
 /// Which vector field is active.
@@ -707,6 +711,7 @@ pub fn solve(
             events: Vec::new(),
             end: OdeEnd::Stopped { t: 0.0, y: y0 },
             steps: 0,
+            rhs_evaluations: 0,
         }
     } else {
         let p = params;
@@ -815,6 +820,50 @@ pub fn solve(
         slack_events: events.slack_events,
         slides,
         steps: run.steps,
+        rhs_evaluations: run.rhs_evaluations,
+    }
+}
+
+/// [`solve`] as the pipeline's [`Outcome`]: the trajectory, the solver's statistics, and
+/// the events — every posture switch, and the halt at a Filippov point.
+pub fn solve_outcome(
+    params: &Web3dParams,
+    initial: &Web3dInitial,
+    t_end: f64,
+    settings: &OdeSettings,
+) -> Outcome<Web3dSample> {
+    let started = std::time::Instant::now();
+    let run = solve(params, initial, t_end, settings);
+    let mut events: Vec<Event> = run
+        .switches
+        .iter()
+        .map(|s| {
+            Event::Switch(Switch {
+                t: s.t,
+                position: s.position,
+                phi_before: s.phi_before,
+                phi_after: s.phi_after,
+            })
+        })
+        .collect();
+    if let RunEnd::Halted { t, .. } = run.trajectory.end
+        && let Some(rest) = run.trajectory.samples.last()
+    {
+        events.push(Event::Halt {
+            t,
+            position: rest.position,
+        });
+    }
+    Outcome {
+        stats: SolverStats {
+            steps: run.steps,
+            rhs_evaluations: Some(run.rhs_evaluations),
+            step: None,
+            constraint_drift: None,
+            wall_time: started.elapsed().as_secs_f64(),
+        },
+        trajectory: run.trajectory,
+        events,
     }
 }
 

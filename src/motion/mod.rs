@@ -11,6 +11,7 @@
 
 pub mod shake;
 pub mod vibrate;
+pub mod web3d;
 pub mod whirl;
 
 use crate::engine::EngineSettings;
