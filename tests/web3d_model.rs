@@ -685,3 +685,60 @@ fn the_legs_shift_the_anchors_and_an_axial_anchor_has_no_in_plane_leg() {
     assert_eq!(web.posture(1.0), web.phi_plus);
     assert_eq!(web.posture(-1.0), web.phi_minus);
 }
+
+#[test]
+fn with_gravity_the_sliding_posture_moves_and_the_slides_end() {
+    // Gravity along −n: n·F = Σ_j (T_j/ℓ_j)(h sin φ − z) − mg, so the balancing posture
+    // depends on the in-plane position and a fast in-plane motion (2 m/s, strands going
+    // slack) drives φ* out of [φ₋, φ₊]: the body leaves the slide, swings, and slides again.
+    let web = Web3dParams {
+        strategy: Web3dStrategy::Damp,
+        gravity: [0.0, 0.0, -9.81],
+        ..Web3dParams::paper()
+    };
+    let run = web3d::solve(
+        &web,
+        &Web3dInitial {
+            position: [0.0, 0.0, -0.03],
+            velocity: [2.0, 0.0, 0.0],
+            phi: 0.0,
+        },
+        2.0,
+        &tight(),
+    );
+    assert_eq!(run.trajectory.end, RunEnd::Completed);
+    let ended: Vec<_> = run.slides.iter().filter(|s| s.t_end.is_finite()).collect();
+    assert!(ended.len() >= 5, "{} slides ended", ended.len());
+    let (lo, hi) = (web.phi_minus, web.phi_plus);
+    let mut postures = (f64::INFINITY, f64::NEG_INFINITY);
+    for slide in &run.slides {
+        let inside: Vec<_> = run
+            .trajectory
+            .samples
+            .iter()
+            .filter(|s| s.t > slide.t_start && s.t < slide.t_end)
+            .collect();
+        for s in &inside {
+            assert_eq!(s.velocity[2], 0.0);
+            assert_eq!(s.position[2], inside[0].position[2], "z held while sliding");
+            assert!(s.phi >= lo && s.phi <= hi, "φ* = {} outside", s.phi);
+            // The posture balances the normal force (bisection to rounding; forces ~1e-3 N).
+            let f = web.normal_force(s.position, s.velocity, s.phi);
+            assert!(f.abs() < 1e-15, "normal force {f} N at t = {}", s.t);
+            postures = (postures.0.min(s.phi), postures.1.max(s.phi));
+        }
+        // Leaving the slide is a switch to the posture of the direction it leaves in.
+        if slide.t_end.is_finite() {
+            let switch = run
+                .switches
+                .iter()
+                .find(|w| w.t == slide.t_end)
+                .expect("a switch where the slide ends");
+            assert!(switch.phi_after == lo || switch.phi_after == hi);
+            assert!(
+                (switch.phi_before - lo).abs() < 1e-12 || (switch.phi_before - hi).abs() < 1e-12
+            );
+        }
+    }
+    assert!(postures.1 - postures.0 > 0.1, "φ* moved over {postures:?}");
+}

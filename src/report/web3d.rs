@@ -113,6 +113,10 @@ pub struct PassiveCell {
     pub transfer: f64,
     /// Strand slack/taut transitions during the run.
     pub slack_events: usize,
+    /// Time the run reached, s (its end time unless the solver failed).
+    pub t_reached: f64,
+    /// Whether the run reached its end time.
+    pub completed: bool,
 }
 
 /// One active run's result.
@@ -130,6 +134,10 @@ pub struct ActiveCell {
     pub in_plane_share: f64,
     /// Largest normal excursion, m.
     pub normal_amplitude: f64,
+    /// Time the run reached, s.
+    pub t_reached: f64,
+    /// Whether the run reached its end time.
+    pub completed: bool,
 }
 
 /// Pre-stretch a giving the linear ratio r at posture 0: s = ℓ₀ r²/(2(1 − r²)), a = s + h.
@@ -225,6 +233,8 @@ fn passive(n: usize, ratio: f64, start: Start, amplitude: f64, t_end: f64) -> Pa
         amplitude,
         transfer: largest_share(&lin, &run, start == Start::Normal),
         slack_events: run.slack_events,
+        t_reached: run.trajectory.samples.last().map_or(0.0, |s| s.t),
+        completed: !run.trajectory.failed(),
     }
 }
 
@@ -261,6 +271,8 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
         growth: in_plane / ACTIVE_SEED,
         in_plane_share: largest_share(&lin, &run, true),
         normal_amplitude: normal,
+        t_reached: samples.last().map_or(0.0, |s| s.t),
+        completed: !run.trajectory.failed(),
     }
 }
 
@@ -302,32 +314,43 @@ pub fn sweep(sizes: &Web3dSizes) -> Web3dSweep {
 }
 
 fn passive_csv(cells: &[PassiveCell]) -> String {
-    let mut out =
-        String::from("strings,stretch,ratio,start,amplitude,largest_other_share,slack_events\n");
+    let mut out = String::from(
+        "strings,stretch,ratio,start,amplitude,largest_other_share,slack_events,t_reached,completed\n",
+    );
     for c in cells {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{}",
             c.strings,
             c.stretch,
             c.ratio,
             c.start.name(),
             c.amplitude,
             c.transfer,
-            c.slack_events
+            c.slack_events,
+            c.t_reached,
+            u8::from(c.completed)
         );
     }
     out
 }
 
 fn active_csv(cells: &[ActiveCell]) -> String {
-    let mut out =
-        String::from("strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude\n");
+    let mut out = String::from(
+        "strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude,t_reached,completed\n",
+    );
     for c in cells {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{}",
-            c.strings, c.stretch, c.ratio, c.growth, c.in_plane_share, c.normal_amplitude
+            "{},{},{},{},{},{},{},{}",
+            c.strings,
+            c.stretch,
+            c.ratio,
+            c.growth,
+            c.in_plane_share,
+            c.normal_amplitude,
+            c.t_reached,
+            u8::from(c.completed)
         );
     }
     out
@@ -693,6 +716,30 @@ fn conclusion(sweep: &Web3dSweep) -> String {
              in some runs ({}), at linear ratios between {lo:.3} and {hi:.3}. ",
             EXCITED_GROWTH,
             per_n.join(", ")
+        );
+    }
+    let failed_passive: Vec<&PassiveCell> = sweep.passive.iter().filter(|c| !c.completed).collect();
+    let failed_active = sweep.active.iter().filter(|c| !c.completed).count();
+    if failed_passive.is_empty() && failed_active == 0 {
+        text.push_str("Every run reached its end time. ");
+    } else {
+        let earliest = failed_passive
+            .iter()
+            .map(|c| c.t_reached)
+            .chain(
+                sweep
+                    .active
+                    .iter()
+                    .filter(|c| !c.completed)
+                    .map(|c| c.t_reached),
+            )
+            .fold(f64::INFINITY, f64::min);
+        let _ = write!(
+            text,
+            "{} passive and {failed_active} active runs stopped early (solver failure, the \
+             earliest at t = {earliest:.3} s; the CSVs say which); their measures cover the \
+             time they ran. ",
+            failed_passive.len()
         );
     }
     text.push_str(
