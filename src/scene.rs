@@ -984,7 +984,11 @@ pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dSce
         })
         .map(f64::to_radians)
     };
-    let phi_plus = angle("web3d.phi_plus_deg", w.phi_plus_deg, paper.phi_plus.to_degrees())?;
+    let phi_plus = angle(
+        "web3d.phi_plus_deg",
+        w.phi_plus_deg,
+        paper.phi_plus.to_degrees(),
+    )?;
     let phi_minus = angle(
         "web3d.phi_minus_deg",
         w.phi_minus_deg,

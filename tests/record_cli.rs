@@ -154,3 +154,19 @@ fn sigint_halfway_leaves_finalized_recordings_and_exit_1() {
     assert!(messages.len() > 10);
     assert_eq!(files_in(dir.path()), ["i.mcap", "i.rrd"]);
 }
+
+#[test]
+fn web3d_records_to_recordings_web3d_case_by_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_web3d"))
+        .args(["--t-end", "0.5"])
+        .stdout(Stdio::null())
+        .current_dir(dir.path())
+        .status()
+        .unwrap();
+    assert!(status.success(), "{status}");
+    assert_eq!(
+        files_in(&dir.path().join("recordings")),
+        ["web3d-strings3-pump.mcap", "web3d-strings3-pump.rrd"]
+    );
+}

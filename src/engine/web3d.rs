@@ -172,7 +172,8 @@ impl<'a> Web3dWorld<'a> {
 
     /// The velocity at the step's end, m/s (the engine stores the mid-step one).
     fn velocity(&self) -> Vector {
-        self.world.bodies[self.body].linvel() + self.force() * (self.stepping.half / self.params.mass)
+        self.world.bodies[self.body].linvel()
+            + self.force() * (self.stepping.half / self.params.mass)
     }
 }
 

@@ -74,9 +74,7 @@ impl Motion for Web3dScene {
         let t = trajectory.times();
         let col = |name: &str| trajectory.column(name).unwrap_or_default();
         for (name, q, v) in [("x", "x", "vx"), ("y", "y", "vy"), ("z", "z", "vz")] {
-            if let Some(f) =
-                analysis::frequency(&analysis::turning_points(&t, &col(q), &col(v)))
-            {
+            if let Some(f) = analysis::frequency(&analysis::turning_points(&t, &col(q), &col(v))) {
                 let _ = writeln!(out, "  frequency in {name}:               {f:.4} Hz");
             }
         }
@@ -120,7 +118,10 @@ impl Motion for Web3dScene {
             .samples
             .iter()
             .fold((usize::MAX, 0), |(a, b), s| (a.min(s.taut), b.max(s.taut)));
-        let _ = writeln!(out, "  taut strands:                  between {lo} and {hi}");
+        let _ = writeln!(
+            out,
+            "  taut strands:                  between {lo} and {hi}"
+        );
         let _ = writeln!(
             out,
             "  energy drift within swings:    {:.2e} (relative)",
@@ -143,5 +144,5 @@ impl Motion for Web3dScene {
     /// first integral there; the spider's switches change it).
     fn first_integral_drift(&self, trajectory: &Trajectory<Web3dSample>) -> f64 {
         web3d::energy_drift_within_swings(&self.params, trajectory)
-}
+    }
 }

@@ -4,6 +4,7 @@
 pub mod claims;
 pub mod plot;
 pub mod sweeps;
+pub mod web3d;
 
 use crate::analysis;
 use crate::model::continuum::{ContinuumWeb, ForceEvaluation};
@@ -502,7 +503,16 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
     write_file(dir, "sweeps/whirl-contacts.csv", &contacts_csv, &mut files)?;
     let (damping, damping_csv) = sweeps::shake_dissipation(sizes);
     write_file(dir, "sweeps/shake-damping.csv", &damping_csv, &mut files)?;
-    let conclusions = sweep_figures(dir, &orbits, &stab, &contacts, &damping)?;
+    let mut conclusions = sweep_figures(dir, &orbits, &stab, &contacts, &damping)?;
+    // The web in three dimensions: in-plane against out-of-plane motion (§4).
+    let web3d_dir = dir.join("web3d");
+    conclusions.web3d = web3d::run(&web3d_dir, options.quick)
+        .map_err(|e| format!("{}: {e}", web3d_dir.display()))?;
+    if let Ok(entries) = std::fs::read_dir(&web3d_dir) {
+        let mut written: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
+        written.sort();
+        files.extend(written);
+    }
 
     let seconds = started.elapsed().as_secs_f64();
     let readme = readme(options, &claims, &conclusions, has_engine, seconds);
@@ -535,6 +545,8 @@ struct Conclusions {
     stabilimentum: String,
     whirl: String,
     damping: String,
+    /// The web3d section's markdown (src/report/web3d.rs).
+    web3d: String,
 }
 
 fn sweep_figures(
@@ -821,6 +833,7 @@ fn sweep_figures(
         stabilimentum: stab_text,
         whirl: whirl_text,
         damping: damping_text,
+        web3d: String::new(),
     })
 }
 
@@ -934,5 +947,6 @@ fn readme(
         "### Shaking against dissipation (§3.1)\n\n![damping](shake-damping.png)\n\nFigure 2's pumping with a viscous term −c ẋ added to eq. (9), from 1 mm for 20 s. Raw results: [sweeps/shake-damping.csv](sweeps/shake-damping.csv).\n\n{}\n",
         c.damping
     );
+    let _ = writeln!(s, "{}", c.web3d);
     s
 }
