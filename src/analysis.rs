@@ -133,6 +133,32 @@ pub fn drift(values: &[f64]) -> f64 {
     values.iter().map(|v| (v - first).abs()).fold(0.0, f64::max)
 }
 
+/// Largest relative change of a first integral within any stretch of consecutive samples
+/// that share a posture (the shake's and web3d's swings, between the spider's switches):
+/// zero for the exact undamped solution, so a measure of solver error. `posture` gives a
+/// sample's leg angle, `integral` the first integral there; each stretch is measured
+/// against its largest |value|.
+pub fn drift_within_stretches<S>(
+    samples: &[S],
+    posture: impl Fn(&S) -> f64,
+    integral: impl Fn(&S) -> f64,
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    let mut start = 0;
+    for i in 1..=samples.len() {
+        if i == samples.len() || posture(&samples[i]) != posture(&samples[start]) {
+            let values: Vec<f64> = samples[start..i].iter().map(&integral).collect();
+            let scale = values
+                .iter()
+                .fold(0.0f64, |m, e| m.max(e.abs()))
+                .max(f64::MIN_POSITIVE);
+            worst = worst.max(drift(&values) / scale);
+            start = i;
+        }
+    }
+    worst
+}
+
 /// Agreement of two trajectories of the same motion on their common sample times.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Agreement {

@@ -93,6 +93,20 @@ impl Event {
     }
 }
 
+impl SolverStats {
+    /// The statistics of an ODE run: its accepted steps and RHS evaluations, timed from
+    /// `started`.
+    pub fn ode(steps: usize, rhs_evaluations: usize, started: std::time::Instant) -> Self {
+        Self {
+            steps,
+            rhs_evaluations: Some(rhs_evaluations),
+            step: None,
+            constraint_drift: None,
+            wall_time: started.elapsed().as_secs_f64(),
+        }
+    }
+}
+
 impl<S: Sample> Outcome<S> {
     /// An outcome with no events.
     pub fn new(trajectory: Trajectory<S>, stats: SolverStats) -> Self {

@@ -783,21 +783,7 @@ pub fn load_vibrate(
                     stretch,
                 })
             } else {
-                let strings = match c
-                    .overrides
-                    .get_number("vibrate.strings")
-                    .map(|s| s as i64)
-                    .or(v.strings)
-                {
-                    None => 3,
-                    Some(n) if (1..=100_000).contains(&n) => n as usize,
-                    Some(n) => return Err(c.error(
-                        "vibrate.strings",
-                        format!(
-                            "{n} is not allowed; expected a whole number of strands in [1, 100000]"
-                        ),
-                    )),
-                };
+                let strings = strand_count(&c, "vibrate.strings", v.strings)?;
                 Web::Strands(StrandWeb::regular(
                     strings,
                     mass,
@@ -868,6 +854,19 @@ pub fn load_vibrate(
     })
 }
 
+/// The number of strands of a regular web (`strings`), from the flag or the file, default
+/// 3 (eq. 35): a whole number in [1, 100000].
+fn strand_count(c: &Checker, key: &str, file_value: Option<i64>) -> Result<usize, SceneError> {
+    match c.overrides.get_number(key).map(|s| s as i64).or(file_value) {
+        None => Ok(3),
+        Some(n) if (1..=100_000).contains(&n) => Ok(n as usize),
+        Some(n) => Err(c.error(
+            key,
+            format!("{n} is not allowed; expected a whole number of strands in [1, 100000]"),
+        )),
+    }
+}
+
 /// The anchors Z_j of a web of strands from `points` (`[x, y]` or `[x, y, z]`, m), each
 /// farther than `natural_length` from the centre so the web is pre-stretched (§2.3).
 fn anchor_list<const D: usize>(
@@ -930,7 +929,7 @@ fn stiffness_list(
 
 /// Load a web3d scene (`file` = None: the paper's three-string web of eqs. (35)–(36) lifted
 /// into 3D with §3.1's legs and pumping strategy, started with Figure 5a's in-plane
-/// displacement and §3.1's 1 mm out of the plane, 3 s) and apply `overrides`.
+/// displacement and §3.1's 1 mm out of the plane, 1 s) and apply `overrides`.
 pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dScene, SceneError> {
     let raw = read(file, Motion::Web3d)?;
     let c = Checker { file, overrides };
@@ -1033,23 +1032,7 @@ pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dSce
                 &format!("(leg_length = {leg_length}, ∞) m"),
                 |v| v > leg_length,
             )?;
-            let strings = match c
-                .overrides
-                .get_number("web3d.strings")
-                .map(|s| s as i64)
-                .or(w.strings)
-            {
-                None => 3,
-                Some(n) if (1..=100_000).contains(&n) => n as usize,
-                Some(n) => {
-                    return Err(c.error(
-                        "web3d.strings",
-                        format!(
-                            "{n} is not allowed; expected a whole number of strands in [1, 100000]"
-                        ),
-                    ));
-                }
-            };
+            let strings = strand_count(&c, "web3d.strings", w.strings)?;
             let web = Web3dParams::regular(
                 strings,
                 mass,
@@ -1124,7 +1107,9 @@ pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dSce
         velocity: [ic[3], ic[4], ic[5]],
         phi: phi0,
     };
-    let run = run_settings(&c, raw.run.clone(), 3.0)?;
+    // One second: about seven out-of-plane cycles, the pumped swing growing to ~9 cm as
+    // Figure 2's does in four; much longer and it passes the web's frame.
+    let run = run_settings(&c, raw.run.clone(), 1.0)?;
     let default_name = format!("strings{}-{}", params.strand_count(), strategy.name());
     Ok(Web3dScene {
         name: scene_name(&raw, file, &default_name),

@@ -152,7 +152,8 @@ fn damping_the_single_strand_in_3d_halts_where_the_ode_halts() {
             ode.trajectory.end, engine.trajectory.end
         )
     };
-    // The shake engine's halt on the same geometry (tests/engine_shake.rs): within a step.
-    assert!((te - to).abs() < defaults::WEB3D_DT, "halt at {te} vs {to}");
-    assert!((ze - zo).abs() < 1e-5, "halt at z = {ze} vs {zo}");
+    // Measured 3.0e-6 s, as the shake engine's halt on the same geometry
+    // (tests/engine_shake.rs: 2.9e-6 s); the place agrees to the printed 0.1 µm.
+    assert!((te - to).abs() < 1e-5, "halt at {te} vs {to}");
+    assert!((ze - zo).abs() < 1e-6, "halt at z = {ze} vs {zo}");
 }

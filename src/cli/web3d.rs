@@ -10,7 +10,7 @@ use clap::Parser;
 /// length h at posture angle φ to the web plane (§2.2), free to move in the plane and out
 /// of it. Without --scene, runs the paper's three-string web (eqs. 35–36) lifted into 3D,
 /// with eq. (25)'s legs and §3.1's pumping strategy, from Figure 5a's in-plane start and
-/// 1 mm out of the plane, for 3 s.
+/// 1 mm out of the plane, for 1 s.
 #[derive(Debug, Parser)]
 #[command(name = "web3d", version)]
 pub struct Web3dArgs {

@@ -394,13 +394,7 @@ pub fn solve_outcome(
             samples,
             end,
         },
-        stats: SolverStats {
-            steps: run.steps,
-            rhs_evaluations: Some(run.rhs_evaluations),
-            step: None,
-            constraint_drift: None,
-            wall_time: started.elapsed().as_secs_f64(),
-        },
+        stats: SolverStats::ode(run.steps, run.rhs_evaluations, started),
         events: outcome_events,
     }
 }
@@ -412,21 +406,11 @@ pub fn energy_drift_within_swings(
     params: &ShakeParams,
     trajectory: &Trajectory<ShakeSample>,
 ) -> f64 {
-    let samples = &trajectory.samples;
-    let mut worst: f64 = 0.0;
-    let mut start = 0;
-    for i in 1..=samples.len() {
-        if i == samples.len() || samples[i].phi != samples[start].phi {
-            let energies: Vec<f64> = samples[start..i]
-                .iter()
-                .map(|s| params.energy(s.x, s.vx, s.phi))
-                .collect();
-            let scale = energies[0].abs().max(f64::MIN_POSITIVE);
-            worst = worst.max(crate::analysis::drift(&energies) / scale);
-            start = i;
-        }
-    }
-    worst
+    crate::analysis::drift_within_stretches(
+        &trajectory.samples,
+        |s| s.phi,
+        |s| params.energy(s.x, s.vx, s.phi),
+    )
 }
 
 impl ShakeParams {

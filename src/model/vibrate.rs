@@ -272,13 +272,7 @@ pub fn solve_outcome(
             samples,
             end,
         },
-        stats: SolverStats {
-            steps: run.steps,
-            rhs_evaluations: Some(run.rhs_evaluations),
-            step: None,
-            constraint_drift: None,
-            wall_time: started.elapsed().as_secs_f64(),
-        },
+        stats: SolverStats::ode(run.steps, run.rhs_evaluations, started),
         events: run
             .events
             .iter()

@@ -855,13 +855,7 @@ pub fn solve_outcome(
         });
     }
     Outcome {
-        stats: SolverStats {
-            steps: run.steps,
-            rhs_evaluations: Some(run.rhs_evaluations),
-            step: None,
-            constraint_drift: None,
-            wall_time: started.elapsed().as_secs_f64(),
-        },
+        stats: SolverStats::ode(run.steps, run.rhs_evaluations, started),
         trajectory: run.trajectory,
         events,
     }
@@ -873,22 +867,9 @@ pub fn energy_drift_within_swings(
     params: &Web3dParams,
     trajectory: &Trajectory<Web3dSample>,
 ) -> f64 {
-    let samples = &trajectory.samples;
-    let mut worst: f64 = 0.0;
-    let mut start = 0;
-    for i in 1..=samples.len() {
-        if i == samples.len() || samples[i].phi != samples[start].phi {
-            let energies: Vec<f64> = samples[start..i]
-                .iter()
-                .map(|s| params.energy(s.position, s.velocity, s.phi))
-                .collect();
-            let scale = energies
-                .iter()
-                .fold(0.0f64, |m, e| m.max(e.abs()))
-                .max(f64::MIN_POSITIVE);
-            worst = worst.max(crate::analysis::drift(&energies) / scale);
-            start = i;
-        }
-    }
-    worst
+    crate::analysis::drift_within_stretches(
+        &trajectory.samples,
+        |s| s.phi,
+        |s| params.energy(s.position, s.velocity, s.phi),
+    )
 }
