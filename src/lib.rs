@@ -2,11 +2,12 @@
 //! from the reduced Lagrangian models of the paper (`../shared/paper.md`).
 //!
 //! Data flow: flags and a scene file become a validated scene ([`scene`]) once, at the
-//! edge; its parameters go to the reduced models ([`model`]), integrated by [`ode`], and/or
-//! to the rapier scenes of [`engine`] (which never call the ODE solver); either way the
-//! result is a [`trajectory::Trajectory`] of samples at a fixed `sample_dt`, which
-//! [`analysis`] summarises and [`record`] writes. Analysis and recorders never know which
-//! solver made a trajectory.
+//! edge; the scene is a [`motion::Motion`], and [`motion::run`] sends its parameters to the
+//! reduced models ([`model`]), integrated by [`ode`], and/or to the rapier scenes of
+//! [`engine`] (which never call the ODE solver); either way the result is an
+//! [`outcome::Outcome`] — a [`trajectory::Trajectory`] of samples at a fixed `sample_dt`,
+//! the solver's statistics and the run's events — which [`analysis`] summarises and
+//! [`record`] writes. Analysis and recorders never know which solver made a trajectory.
 
 pub mod analysis;
 pub mod cli;
