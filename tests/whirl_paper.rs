@@ -221,3 +221,184 @@ fn degenerate_whirls_have_no_spurious_equilibria() {
     );
     assert!(wide.theta_plus().is_some() && wide.theta_minus().is_some());
 }
+
+// ---- The Jacobi bound on reaching the web plane (docs/paper-notes.md, Figure 4c) ----
+
+use webdyn::model::paper;
+
+fn start(s: [f64; 4]) -> WhirlInitial {
+    WhirlInitial {
+        theta: s[0],
+        theta_dot: s[1],
+        zeta: s[2],
+        zeta_dot: s[3],
+    }
+}
+
+#[test]
+fn jacobi_least_value_on_the_web_plane_is_minus_half_omega_squared_b_plus_l_squared() {
+    for omega in [5.0, 9.0, 12.0, 13.0] {
+        let p = WhirlParams::paper(omega);
+        let bound = p.web_plane_jacobi();
+        let reach = p.pivot_radius + p.leg_length;
+        assert!((bound + 0.5 * omega * omega * reach * reach).abs() < 1e-15);
+        // The model's own Jacobi function on θ = π/2, minimised over ζ, θ̇ and ζ̇.
+        let rates = [-1.0, -0.1, 0.0, 0.1, 1.0];
+        let mut least = f64::INFINITY;
+        for i in 0..=3600 {
+            let zeta = -PI + 2.0 * PI * i as f64 / 3600.0;
+            for &theta_dot in &rates {
+                for &zeta_dot in &rates {
+                    least = least.min(p.jacobi(PI / 2.0, theta_dot, zeta, zeta_dot));
+                }
+            }
+        }
+        assert!(
+            (least - bound).abs() < 1e-12 * bound.abs(),
+            "ω = {omega}: grid minimum {least}, bound {bound}"
+        );
+        assert_eq!(p.jacobi(PI / 2.0, 0.0, 0.0, 0.0), least);
+        // And nowhere in z ≥ 0 (θ ∈ [π/2, π]) is J lower.
+        for i in 0..=400 {
+            let theta = PI / 2.0 + PI / 2.0 * i as f64 / 400.0;
+            for j in 0..=360 {
+                let zeta = -PI + 2.0 * PI * j as f64 / 360.0;
+                assert!(p.jacobi(theta, 0.0, zeta, 0.0) >= bound - 1e-15);
+            }
+        }
+    }
+}
+
+#[test]
+fn figure_4c_cannot_reach_the_web_plane_by_the_jacobi_bound() {
+    let p = WhirlParams::paper(paper::FIGURE_4C_OMEGA);
+    let s = start(paper::FIGURE_4C_INITIAL);
+    assert_eq!(s, WhirlInitial::figure_4c());
+    let (j0, web) = (p.initial_jacobi(&s), p.web_plane_jacobi());
+    assert!(j0 < web, "J₀ = {j0} should be below {web}");
+    assert!(!p.may_reach_web(&s));
+    // The least ω for this start lies above the paper's whole range, and there J₀ = J_web.
+    let least = p.least_omega_to_reach_web(&s);
+    assert!(least > paper::WHIRL_OMEGA_RANGE.1, "least ω {least}");
+    let there = WhirlParams { omega: least, ..p };
+    assert!((there.initial_jacobi(&s) - there.web_plane_jacobi()).abs() < 1e-12);
+    // At rest below the pivot the threshold is √(2g/(ℓ + 2b)).
+    let rest = start([0.0, 0.0, 0.0, 0.0]);
+    let expected = (2.0 * p.gravity / (p.leg_length + 2.0 * p.pivot_radius)).sqrt();
+    assert!((p.least_omega_to_reach_web(&rest) - expected).abs() < 1e-12);
+    // The height bound lies below the web plane and above the run's highest point.
+    let theta_max = p.highest_reachable_theta(j0).unwrap();
+    assert!(theta_max < PI / 2.0);
+    let run = whirl::solve(&p, &s, 20.0, &tight(), Formulation::Cartesian);
+    let reached = run
+        .samples
+        .iter()
+        .map(|s| s.theta)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        reached <= theta_max,
+        "θ reached {reached} > bound {theta_max}"
+    );
+}
+
+#[test]
+fn starts_the_jacobi_bound_excludes_never_reach_the_web_plane() {
+    let settings = OdeSettings {
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..OdeSettings::default()
+    };
+    let (mut excluded, mut allowed) = (0, 0);
+    for omega in [5.0, 9.0, 13.0] {
+        let p = WhirlParams::paper(omega);
+        for theta in [0.02, 0.4, 0.8, 1.2] {
+            for theta_dot in [0.0, 2.5, 5.0] {
+                for zeta in [0.0, PI / 2.0, PI, -PI / 2.0] {
+                    let s = WhirlInitial {
+                        theta,
+                        theta_dot,
+                        zeta,
+                        zeta_dot: 0.0,
+                    };
+                    let run = whirl::solve(&p, &s, 20.0, &settings, Formulation::Cartesian);
+                    let theta_max = p.highest_reachable_theta(p.initial_jacobi(&s)).unwrap();
+                    let reached = run
+                        .samples
+                        .iter()
+                        .map(|s| s.theta)
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    // Every run respects its height bound (to the solver's accuracy).
+                    assert!(
+                        reached <= theta_max + 1e-6,
+                        "ω = {omega}, {s:?}: θ reached {reached} > bound {theta_max}"
+                    );
+                    let z_max = run
+                        .samples
+                        .iter()
+                        .map(|s| s.position[2])
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    if p.may_reach_web(&s) {
+                        allowed += 1;
+                    } else {
+                        excluded += 1;
+                        assert!(theta_max < PI / 2.0);
+                        assert!(z_max < 0.0, "ω = {omega}, {s:?}: excluded yet z = {z_max}");
+                    }
+                }
+            }
+        }
+    }
+    // Neither side of the bound is empty, so the test can fail both ways.
+    assert!(
+        excluded > 10 && allowed > 10,
+        "{excluded} excluded, {allowed} allowed"
+    );
+}
+
+#[test]
+fn the_jacobi_bound_is_sharp() {
+    // Start just below the web plane at ζ = 0 moving up, with J₀ a hair above or below
+    // J_web: above, the body crosses z = 0 at once; below, it never does.
+    let epsilon = 1e-3;
+    let theta0 = PI / 2.0 - epsilon;
+    for omega in [5.0, 9.0, 12.0, 13.0] {
+        let p = WhirlParams::paper(omega);
+        let web = p.web_plane_jacobi();
+        let potential = p.jacobi(theta0, 0.0, 0.0, 0.0);
+        for margin in [1e-2, 1e-3, 1e-4] {
+            for side in [1.0, -1.0] {
+                let target = web + side * margin * web.abs();
+                if target <= potential {
+                    continue; // no state at θ₀ has that J
+                }
+                let theta_dot = (2.0 * (target - potential)).sqrt() / p.leg_length;
+                let s = WhirlInitial {
+                    theta: theta0,
+                    theta_dot,
+                    zeta: 0.0,
+                    zeta_dot: 0.0,
+                };
+                assert!((p.initial_jacobi(&s) - target).abs() < 1e-12);
+                assert_eq!(p.may_reach_web(&s), side > 0.0);
+                // Fine samples: above the bound the body rises only micrometres over z = 0,
+                // for under a millisecond.
+                let fine = OdeSettings {
+                    sample_dt: 1e-5,
+                    ..tight()
+                };
+                let t_end = if side > 0.0 { 0.05 } else { 2.0 };
+                let run = whirl::solve(&p, &s, t_end, &fine, Formulation::Cartesian);
+                let z_max = run
+                    .samples
+                    .iter()
+                    .map(|s| s.position[2])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                if side > 0.0 {
+                    assert!(z_max > 0.0, "ω = {omega}, +{margin}: z only {z_max}");
+                } else {
+                    assert!(z_max < 0.0, "ω = {omega}, −{margin}: z reached {z_max}");
+                }
+            }
+        }
+    }
+}

@@ -226,3 +226,66 @@ fn simpson_panel(f: &dyn Fn(f64) -> f64, p: Panel, tol: f64, depth: u32) -> f64 
     }
     simpson_panel(f, left, 0.5 * tol, depth - 1) + simpson_panel(f, right, 0.5 * tol, depth - 1)
 }
+
+/// Which written form of the appendix's integral I (the last term of eq. 23) to evaluate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IntegralForm {
+    /// Eq. (23)'s own term: I = −ℓ₀ ∫ (r − p cos θ)/√D dθ, D = p² + r² − 2pr cos θ.
+    Definition,
+    /// The first equality before eq. (39) as printed: (ℓ₀/2r) ∫ (2r² − 2rp cos θ)/√D dθ.
+    PrintedFirstEquality,
+    /// Eq. (39) as printed: (ℓ₀/2r)[(p² − r²)∫D^{−1/2} dθ + ∫√D dθ].
+    Printed39,
+    /// Eq. (39) corrected: (ℓ₀/2r)[(p² − r²)∫D^{−1/2} dθ − ∫√D dθ] (docs/paper-notes.md).
+    Corrected39,
+}
+
+impl ContinuumWeb {
+    /// The appendix's integral I over the taut arc [ψ, π] at radius r, in the chosen written
+    /// form, by adaptive quadrature, N/(m·rad)/k units of m (I enters F = −2k(… + I)).
+    pub fn appendix_integral(&self, r: f64, form: IntegralForm) -> f64 {
+        let (p, l0) = (self.hoop_radius(), self.natural_length);
+        let psi = self.slack_angle(r);
+        let d = |theta: f64| p * p + r * r - 2.0 * r * p * theta.cos();
+        let q = |f: &dyn Fn(f64) -> f64| adaptive_simpson(f, psi, PI, 1e-15);
+        match form {
+            IntegralForm::Definition => q(&|th| -l0 * (r - p * th.cos()) / d(th).sqrt()),
+            IntegralForm::PrintedFirstEquality => {
+                q(&|th| l0 / (2.0 * r) * (2.0 * r * r - 2.0 * r * p * th.cos()) / d(th).sqrt())
+            }
+            IntegralForm::Printed39 | IntegralForm::Corrected39 => {
+                let first = q(&|th| 1.0 / d(th).sqrt());
+                let second = q(&|th| d(th).sqrt());
+                let sign = if form == IntegralForm::Printed39 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                l0 / (2.0 * r) * ((p * p - r * r) * first + sign * second)
+            }
+        }
+    }
+
+    /// Gradshteyn & Ryzhik 2.571.5 and 2.576.2 as quoted in the appendix, with A = p² + r²,
+    /// B = 2pr: the definite integrals (∫D^{−1/2} dθ, ∫√D dθ) over [from, to] ⊂ [0, π] from
+    /// the antiderivatives 2F(δ, R)/√(A + B) and 2√(A + B)E(δ, R) − 2B sin θ/√(A − B cos θ),
+    /// δ = asin √((A + B)(1 − cos θ)/(2(A − B cos θ))), R² = 2B/(A + B) = s² (eq. 42).
+    pub fn gradshteyn_ryzhik(&self, r: f64, from: f64, to: f64) -> (f64, f64) {
+        let p = self.hoop_radius();
+        let (a, b) = (p * p + r * r, 2.0 * p * r);
+        let m = 2.0 * b / (a + b);
+        let delta = |theta: f64| {
+            ((a + b) * (1.0 - theta.cos()) / (2.0 * (a - b * theta.cos())))
+                .clamp(0.0, 1.0)
+                .sqrt()
+                .asin()
+        };
+        let first =
+            |theta: f64| 2.0 / (a + b).sqrt() * ellip::ellipf(delta(theta), m).unwrap_or(f64::NAN);
+        let second = |theta: f64| {
+            2.0 * (a + b).sqrt() * ellip::ellipeinc(delta(theta), m).unwrap_or(f64::NAN)
+                - 2.0 * b * theta.sin() / (a - b * theta.cos()).sqrt()
+        };
+        (first(to) - first(from), second(to) - second(from))
+    }
+}

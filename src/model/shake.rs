@@ -411,3 +411,36 @@ pub fn gauss_legendre(f: &dyn Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> 
         })
         .sum()
 }
+
+impl ShakeParams {
+    /// Eqs. (11)–(14): the change [x] of the body's position while the spider turns its legs
+    /// from `from` to `to` (rad) at a constant rate over `duration` Δt (s), starting at x₀
+    /// with velocity v₀ — m ẍ = F(x, φ(t)) integrated over the actuation, m. The paper's
+    /// argument gives [x] = O(Δt) → 0; from a turning point (v₀ = 0) it is O(Δt²).
+    pub fn posture_change_shift(
+        &self,
+        x0: f64,
+        v0: f64,
+        from: f64,
+        to: f64,
+        duration: f64,
+        settings: &OdeSettings,
+    ) -> f64 {
+        let p = *self;
+        let run = ode::integrate(
+            move |t, y: &State<2>| {
+                let phi = from + (to - from) * (t / duration).clamp(0.0, 1.0);
+                State::<2>::new(y[1], p.force(y[0], phi) / p.mass)
+            },
+            0.0,
+            State::<2>::new(x0, v0),
+            duration,
+            &OdeSettings {
+                sample_dt: duration,
+                ..*settings
+            },
+            &mut ode::NoEvents,
+        );
+        run.y.last().map_or(f64::NAN, |y| y[0] - x0)
+    }
+}

@@ -415,3 +415,79 @@ fn roots(f: impl Fn(f64) -> f64, lo: f64, hi: f64, n: usize) -> Vec<f64> {
     }
     found
 }
+
+/// What the Jacobi integral allows a whirl start to reach (docs/paper-notes.md, "Figure 4c
+/// cannot reach the web plane: a proof from the Jacobi integral").
+///
+/// J = K − ½ω²|s_⊥|² − gℓ cos θ ([`WhirlParams::jacobi`]) is conserved, and its kinetic part
+/// K = ½ℓ²(θ̇² + ζ̇² sin²θ) is ≥ 0, so the body only visits (θ, ζ) with
+/// U(θ, ζ) = −½ω²|s_⊥|² − gℓ cos θ ≤ J₀. With |s_⊥|² = b² + 2bℓ sin θ cos ζ + ℓ² sin²θ,
+/// U's least value over ζ at fixed θ is at ζ = 0:
+/// u(θ) = −½ω²(b + ℓ sin θ)² − gℓ cos θ. Its derivative ℓ[g sin θ − ω² cos θ (b + ℓ sin θ)]
+/// is ℓ times eq. (31)'s residual at ζ = 0, negative below θ₊ and positive above it (the
+/// residual over cos θ is convex on (0, π/2) and positive on (π/2, π)), so u falls to θ₊ and
+/// rises from there to π.
+impl WhirlParams {
+    /// Least value of the Jacobi integral anywhere on the web plane z = 0 (θ = π/2), J/kg:
+    /// −½ω²(b + ℓ)², at ζ = 0 with θ̇ = ζ̇ = 0. Since u rises through θ = π/2, it is also the
+    /// least value over the whole region z ≥ 0. A start with J₀ below it never reaches z = 0.
+    pub fn web_plane_jacobi(&self) -> f64 {
+        let reach = self.pivot_radius + self.leg_length;
+        -0.5 * self.omega * self.omega * reach * reach
+    }
+
+    /// Jacobi integral of a start, J/kg ([`WhirlParams::jacobi`] at the initial state).
+    pub fn initial_jacobi(&self, initial: &WhirlInitial) -> f64 {
+        self.jacobi(
+            initial.theta,
+            initial.theta_dot,
+            initial.zeta,
+            initial.zeta_dot,
+        )
+    }
+
+    /// True unless the Jacobi bound proves that the start never reaches the web plane:
+    /// J₀ ≥ −½ω²(b + ℓ)². Necessary for contact, not sufficient (the bound is sharp: starts
+    /// just above it near θ = π/2, ζ = 0 do cross, `tests/whirl_paper.rs`).
+    pub fn may_reach_web(&self, initial: &WhirlInitial) -> bool {
+        self.initial_jacobi(initial) >= self.web_plane_jacobi()
+    }
+
+    /// Highest angle θ the body can ever reach with Jacobi integral `jacobi`, rad: the
+    /// largest θ with u(θ) ≤ J (π when even θ = π is allowed); `None` when J is below u's
+    /// minimum (no state has that J). The height bound is z ≤ −ℓ cos θ_max.
+    pub fn highest_reachable_theta(&self, jacobi: f64) -> Option<f64> {
+        let (l, b, w, g) = (self.leg_length, self.pivot_radius, self.omega, self.gravity);
+        let u = |theta: f64| -0.5 * w * w * (b + l * theta.sin()).powi(2) - g * l * theta.cos();
+        let lowest = self.theta_plus().unwrap_or(0.0);
+        if jacobi < u(lowest) {
+            return None;
+        }
+        if u(PI) <= jacobi {
+            return Some(PI);
+        }
+        // u is increasing on [θ₊, π]: bisect u(θ) = J there.
+        Some(bisect(|theta| u(theta) - jacobi, lowest, PI))
+    }
+
+    /// Least pivot speed ω at which the start (θ₀, θ̇₀, ζ₀, ζ̇₀) may reach the web plane,
+    /// rad/s, whatever `self.omega` is: J₀ − J_web = K₀ − gℓ cos θ₀ + ½ω²[(b + ℓ)² − |s_⊥₀|²]
+    /// grows with ω (K₀ and |s_⊥₀| do not depend on it), so the web is reachable only for
+    /// ω² ≥ 2(gℓ cos θ₀ − K₀)/[(b + ℓ)² − |s_⊥₀|²]. 0 when any ω allows it; ∞ when none does.
+    /// For a start at rest straight below the pivot this is √(2g/(ℓ + 2b)).
+    pub fn least_omega_to_reach_web(&self, initial: &WhirlInitial) -> f64 {
+        let (l, b, g) = (self.leg_length, self.pivot_radius, self.gravity);
+        let (st, ct) = initial.theta.sin_cos();
+        let kinetic = 0.5 * l * l * (initial.theta_dot.powi(2) + (initial.zeta_dot * st).powi(2));
+        let lift = g * l * ct - kinetic;
+        let s_sq = b * b + 2.0 * b * l * st * initial.zeta.cos() + l * l * st * st;
+        let room = (b + l).powi(2) - s_sq;
+        if lift <= 0.0 {
+            0.0
+        } else if room <= 0.0 {
+            f64::INFINITY
+        } else {
+            (2.0 * lift / room).sqrt()
+        }
+    }
+}

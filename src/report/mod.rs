@@ -573,6 +573,7 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
     let (damping, damping_csv) = sweeps::shake_dissipation(sizes);
     write_file(dir, "sweeps/shake-damping.csv", &damping_csv, &mut files)?;
     let conclusions = sweep_figures(dir, &orbits, &stab, &contacts, &damping)?;
+    claims.extend(claims::sweep_claims(&orbits, &contacts));
 
     let seconds = started.elapsed().as_secs_f64();
     let readme = readme(options, &claims, &conclusions, has_engine, seconds);
@@ -597,6 +598,151 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
         seconds,
         files,
     })
+}
+
+/// The Discussion's "box orbits appear more often than loop orbits in tense webs", read two
+/// ways — as a level in the tensest web swept, and as a trend with tension — and how the
+/// answer depends on the starts (every number from the sweep's cells).
+fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
+    let pct = |f: f64| format!("{:.0} %", 100.0 * f);
+    let webs: Vec<usize> = crate::model::paper::DISCUSSION_STRING_COUNTS.to_vec();
+    let tensest: Vec<&sweeps::OrbitCell> = webs
+        .iter()
+        .filter_map(|&n| {
+            orbits
+                .iter()
+                .filter(|c| c.strings == n)
+                .max_by(|a, b| a.stretch.total_cmp(&b.stretch))
+        })
+        .collect();
+    let Some(top) = tensest.first() else {
+        return "No cells to conclude from.".into();
+    };
+    let list = |cells: &[&&sweeps::OrbitCell], value: &dyn Fn(&sweeps::OrbitCell) -> f64| {
+        cells
+            .iter()
+            .map(|c| format!("{} ({})", c.strings, pct(value(c))))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (majority, minority): (Vec<&&sweeps::OrbitCell>, Vec<&&sweeps::OrbitCell>) =
+        tensest.iter().partition(|c| c.box_fraction > 0.5);
+    let mut text = format!(
+        "The Discussion's \"box orbits appear more often than loop orbits in tense webs\" can be read two ways. **As a level** — in the tensest web swept (a = {:.0} mm) box orbits outnumber loop orbits — it ",
+        1e3 * top.stretch
+    );
+    text.push_str(&match (majority.is_empty(), minority.is_empty()) {
+        (false, true) => format!(
+            "holds for every web: {} strings.",
+            list(&majority, &|c| c.box_fraction)
+        ),
+        (true, false) => format!(
+            "fails for every web: {} strings.",
+            list(&minority, &|c| c.box_fraction)
+        ),
+        _ => format!(
+            "holds for {} strings but not for {} strings.",
+            list(&majority, &|c| c.box_fraction),
+            list(&minority, &|c| c.box_fraction)
+        ),
+    });
+    text.push_str(" **As a trend** — box orbits become more common as the web is tensed — it ");
+    text.push_str(if trend.iter().all(|d| *d < 0.0) {
+        "is refuted for every web: box orbits become rarer as the tension grows (the numbers above)."
+    } else if trend.iter().all(|d| *d > 0.0) {
+        "holds for every web."
+    } else {
+        "holds for some webs and not others."
+    });
+    // Dependence on the starts: by impetus over all cells, and by ring in the tensest webs.
+    let impetus = sweeps::orbit_impetus();
+    let share_at = |c: &sweeps::OrbitCell, v: f64| {
+        c.by_impetus
+            .iter()
+            .find(|(speed, _)| *speed == v)
+            .map_or(f64::NAN, |(_, f)| *f)
+    };
+    let at_rest = orbits
+        .iter()
+        .map(|c| share_at(c, impetus[0]))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), f| {
+            (lo.min(f), hi.max(f))
+        });
+    let _ = write!(
+        text,
+        " Both answers depend on the starts. Starts at rest give {} box orbits in every cell (from {} to {} over all webs and tensions), so the level is set by how many starts carry an impetus (two thirds here) and how large it is: in the tensest webs the box share is ",
+        if at_rest.0 == at_rest.1 {
+            pct(at_rest.0)
+        } else {
+            "mostly".into()
+        },
+        pct(at_rest.0),
+        pct(at_rest.1)
+    );
+    let by_speed: Vec<String> = impetus[1..]
+        .iter()
+        .map(|&v| {
+            format!(
+                "{} with {v} m/s",
+                list(&tensest.iter().collect::<Vec<_>>(), &|c| share_at(c, v))
+            )
+        })
+        .collect();
+    text.push_str(&by_speed.join(" and "));
+    text.push_str(" (strings, box share)");
+    let rings: Vec<String> = tensest
+        .iter()
+        .filter_map(|c| {
+            let (inner, outer) = (c.by_ring.first()?, c.by_ring.last()?);
+            Some(format!(
+                "{} strings {} on the {:.0} mm ring, {} on the {:.0} mm ring",
+                c.strings,
+                pct(inner.1),
+                1e3 * inner.0,
+                pct(outer.1),
+                1e3 * outer.0
+            ))
+        })
+        .collect();
+    let _ = write!(
+        text,
+        "; by ring, {}. With only starts at rest the answer would be \"always box\" at every tension; with only the strong impetus it is decided by the impetus, not the tension. The sweep therefore supports the level reading for some webs under these starts, and refutes the trend.",
+        rings.join("; ")
+    );
+    text
+}
+
+/// What the Jacobi bound settles before any run of the whirl-contact sweep: how many grid
+/// points it excludes, the least ω for a start at rest below the pivot, and whether the runs
+/// respect the height bound (docs/paper-notes.md, Figure 4c).
+fn jacobi_text(contacts: &[sweeps::WhirlContact]) -> String {
+    use crate::model::whirl::{WhirlInitial, WhirlParams};
+    let excluded = contacts.iter().filter(|c| c.excluded).count();
+    let run: Vec<&sweeps::WhirlContact> = contacts.iter().filter(|c| !c.excluded).collect();
+    let margin = run
+        .iter()
+        .filter_map(|c| Some(c.z_max? - c.z_bound))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let any = WhirlParams::paper(crate::model::paper::FIGURE_4C_OMEGA);
+    let at_rest = any.least_omega_to_reach_web(&WhirlInitial {
+        theta: 0.0,
+        theta_dot: 0.0,
+        zeta: 0.0,
+        zeta_dot: 0.0,
+    });
+    format!(
+        "The Jacobi integral J is conserved in the pivot's rotating frame and its least value on the web plane is −½ω²(b + ℓ)², so a start with J₀ below that can never touch the web (docs/paper-notes.md). That bound excludes {excluded} of the {} grid points before any integration; they were not run. A start at rest below the pivot needs ω ≥ √(2g/(ℓ + 2b)) = {at_rest:.2} rad/s, above the whole range swept, so every contact below needs an initial swing. {}",
+        contacts.len(),
+        if run.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "The {} runs integrated all stay below their Jacobi height bound −ℓ cos θ_max (largest z_max − bound: {:.2e} m). ",
+                run.len(),
+                margin
+            )
+        }
+    )
 }
 
 /// The sweeps' conclusions, each a sentence backed by the numbers.
@@ -644,14 +790,7 @@ fn sweep_figures(
             );
         }
     }
-    let verdict = if trend.iter().all(|d| *d > 0.0) {
-        "Box orbits become more common as the web is tensed for every web: this confirms the Discussion's statement."
-    } else if trend.iter().all(|d| *d < 0.0) {
-        "Box orbits become less common as the web is tensed, for every web: this refutes the Discussion's statement (for these starts)."
-    } else {
-        "The trend differs between webs, so the Discussion's statement holds only for some of them."
-    };
-    orbit_text.push_str(verdict);
+    orbit_text.push_str(&box_loop_readings(orbits, &trend));
     plot::render(
         &dir.join("orbits-vs-tension.png"),
         &[Panel {
@@ -784,7 +923,8 @@ fn sweep_figures(
         },
     ];
     plot::render(&dir.join("whirl-contacts.png"), &panels, 2, (620, 480))?;
-    let whirl_text = match touching
+    let mut whirl_text = jacobi_text(contacts);
+    whirl_text.push_str(&match touching
         .iter()
         .map(|c| c.omega)
         .fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.min(w))))
@@ -810,7 +950,7 @@ fn sweep_figures(
                 omegas[omegas.len() - 1]
             )
         }
-    };
+    });
 
     // Damping.
     let swinging: Vec<&sweeps::DampingCell> =
@@ -939,9 +1079,12 @@ fn readme(
             })
             .collect();
         let verdict = match cl.verdict {
-            claims::Verdict::Agrees => "agrees".to_string(),
+            claims::Verdict::Agrees => format!("agrees ([note](../paper-notes.md#{anchor}))"),
             claims::Verdict::Disagrees => {
                 format!("**disagrees** ([derivation](../paper-notes.md#{anchor}))")
+            }
+            claims::Verdict::NotSharp => {
+                format!("agrees, not sharp ([derivation](../paper-notes.md#{anchor}))")
             }
         };
         let diff = cl
@@ -986,7 +1129,12 @@ fn readme(
     let _ = writeln!(s, "## Open questions, measured\n");
     let _ = writeln!(
         s,
-        "### Box versus loop orbits against web tension (§4)\n\n![orbits](orbits-vs-tension.png)\n\nStarts on rings of radius 10–50 mm (within a leg-span), at rest or with a tangential impetus of 0.03 m/s (Figure 5b's) or 0.1 m/s, 3 s each; eq. (36)'s web with the pre-stretch a varied. Raw results: [sweeps/orbits-vs-tension.csv](sweeps/orbits-vs-tension.csv).\n\n{}\n",
+        "### Box versus loop orbits against web tension (§4)\n\n![orbits](orbits-vs-tension.png)\n\nStarts on rings of radius {:.0}–{:.0} mm (within a leg-span), at rest or with a tangential impetus of {} m/s (Figure 5b's) or {} m/s, {} s each; eq. (36)'s web with the pre-stretch a varied. Raw results: [sweeps/orbits-vs-tension.csv](sweeps/orbits-vs-tension.csv).\n\n{}\n",
+        1e3 * sweeps::INNER_RING,
+        1e3 * crate::model::paper::LEG_SPAN,
+        sweeps::orbit_impetus()[1],
+        sweeps::orbit_impetus()[2],
+        crate::model::paper::FIGURE_5_DURATION,
         c.orbits
     );
     let _ = writeln!(

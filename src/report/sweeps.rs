@@ -4,6 +4,7 @@
 //! so the same command gives the same numbers.
 
 use crate::analysis::{self, OrbitClass};
+use crate::model::paper;
 use crate::model::shake::{self, ShakeInitial, ShakeParams};
 use crate::model::vibrate::{self, StrandWeb, VibrateInitial, Web};
 use crate::model::whirl::{self, Formulation, WhirlInitial, WhirlParams};
@@ -89,14 +90,24 @@ fn settings() -> OdeSettings {
     }
 }
 
+/// Innermost ring of the orbit sweep's starts, m (the outermost is the leg-span).
+pub const INNER_RING: f64 = 0.01;
+
+/// Tangential speeds of the orbit sweep's starts, m/s: at rest, Figure 5b's impetus
+/// (0.03 m/s) and a stronger one.
+pub fn orbit_impetus() -> [f64; 3] {
+    let [_, vx, _, vy] = paper::FIGURE_5B_INITIAL;
+    [0.0, vx.hypot(vy), 0.1]
+}
+
 /// Initial conditions within a leg-span: positions on rings of radius 0.01–0.05 m, at rest
 /// or with a tangential impetus of 0.03 m/s (Figure 5b's) or 0.1 m/s.
 fn orbit_starts(sizes: &SweepSizes) -> Vec<VibrateInitial> {
     let mut starts = Vec::new();
-    for r in linspace(0.01, 0.05, sizes.orbit_radii) {
+    for r in linspace(INNER_RING, paper::LEG_SPAN, sizes.orbit_radii) {
         for i in 0..sizes.orbit_angles {
             let angle = 2.0 * PI * (i as f64 + 0.25) / sizes.orbit_angles as f64;
-            for speed in [0.0, 0.03, 0.1] {
+            for speed in orbit_impetus() {
                 let (s, c) = angle.sin_cos();
                 starts.push(VibrateInitial {
                     x: r * c,
@@ -131,7 +142,7 @@ fn classify(web: &Web, starts: &[VibrateInitial], t_end: f64) -> Vec<Classified>
 }
 
 /// One (strings, pre-stretch) cell of the orbit sweep.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct OrbitCell {
     /// Number of strands.
     pub strings: usize,
@@ -143,6 +154,21 @@ pub struct OrbitCell {
     pub box_fraction: f64,
     /// Runs in the cell.
     pub runs: usize,
+    /// Box fraction among the starts with each tangential speed (m/s, fraction), in the
+    /// order of [`orbit_impetus`]: how the answer depends on the impetus chosen.
+    pub by_impetus: Vec<(f64, f64)>,
+    /// Box fraction among the starts on each ring (radius m, fraction).
+    pub by_ring: Vec<(f64, f64)>,
+}
+
+/// Box fraction of the rows whose start satisfies `pick`.
+fn box_fraction_where(rows: &[Classified], pick: impl Fn(&VibrateInitial) -> bool) -> f64 {
+    let chosen: Vec<&Classified> = rows.iter().filter(|(i, _, _)| pick(i)).collect();
+    let boxes = chosen
+        .iter()
+        .filter(|(_, c, _)| *c == OrbitClass::Box)
+        .count();
+    boxes as f64 / chosen.len().max(1) as f64
 }
 
 /// Box versus loop against web tension, for 3, 4 and 6 strings (§4's claim that box orbits
@@ -151,7 +177,7 @@ pub fn orbits_vs_tension(sizes: &SweepSizes) -> (Vec<OrbitCell>, String) {
     let base = StrandWeb::paper();
     let stretches = linspace(0.005, 0.08, sizes.stretches);
     let starts = orbit_starts(sizes);
-    let cells: Vec<(usize, f64)> = [3, 4, 6]
+    let cells: Vec<(usize, f64)> = paper::DISCUSSION_STRING_COUNTS
         .iter()
         .flat_map(|&n| stretches.iter().map(move |&a| (n, a)))
         .collect();
@@ -166,7 +192,7 @@ pub fn orbits_vs_tension(sizes: &SweepSizes) -> (Vec<OrbitCell>, String) {
                 base.natural_length,
                 a,
             ));
-            let rows = classify(&web, &starts, 3.0);
+            let rows = classify(&web, &starts, paper::FIGURE_5_DURATION);
             bar.inc(starts.len() as u64);
             (n, a, rows)
         })
@@ -190,12 +216,24 @@ pub fn orbits_vs_tension(sizes: &SweepSizes) -> (Vec<OrbitCell>, String) {
                 class.name()
             );
         }
+        // Starts were built from exact radii and speeds; compare with a relative tolerance.
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-3);
+        let by_impetus = orbit_impetus()
+            .iter()
+            .map(|&v| (v, box_fraction_where(rows, |i| near(i.vx.hypot(i.vy), v))))
+            .collect();
+        let by_ring = linspace(INNER_RING, paper::LEG_SPAN, sizes.orbit_radii)
+            .iter()
+            .map(|&r| (r, box_fraction_where(rows, |i| near(i.x.hypot(i.y), r))))
+            .collect();
         out.push(OrbitCell {
             strings: *n,
             stretch: *a,
             tension: base.stiffness[0] * a,
             box_fraction: boxes as f64 / rows.len() as f64,
             runs: rows.len(),
+            by_impetus,
+            by_ring,
         });
     }
     (out, csv)
@@ -240,7 +278,13 @@ fn principal_axis(x: &[f64], y: &[f64]) -> (f64, f64) {
 /// motion acquire a preferred axis, and how strongly? Starts at rest 3 cm from the centre
 /// in every direction of a half-turn.
 pub fn stabilimentum(sizes: &SweepSizes) -> (Vec<StabilimentumCell>, String) {
-    let base = StrandWeb::regular(6, 0.2e-3, 18.0 * PI * 1e-2, 0.17, 0.03);
+    let base = StrandWeb::regular(
+        6,
+        paper::VIBRATE_MASS,
+        paper::VIBRATE_STIFFNESS,
+        paper::VIBRATE_NATURAL_LENGTH,
+        paper::PRESTRETCH,
+    );
     let factors = match sizes.stiffenings {
         0 | 1 => vec![1.0],
         n => (0..n)
@@ -274,7 +318,7 @@ pub fn stabilimentum(sizes: &SweepSizes) -> (Vec<StabilimentumCell>, String) {
             let rows = starts
                 .iter()
                 .map(|initial| {
-                    let run = vibrate::solve(&web, initial, 3.0, &settings());
+                    let run = vibrate::solve(&web, initial, paper::FIGURE_5_DURATION, &settings());
                     let c = |n: &str| run.column(n).unwrap_or_default();
                     let (axis, anisotropy) = principal_axis(&c("x"), &c("y"));
                     let (class, _) = analysis::orbit_class(&c("x"), &c("y"), &c("vx"), &c("vy"));
@@ -335,14 +379,24 @@ pub struct WhirlContact {
     pub initial: WhirlInitial,
     /// First time the body reaches z > 0 (touches the web), s, if it does in 20 s.
     pub first_contact: Option<f64>,
-    /// Highest z reached, m.
-    pub z_max: f64,
+    /// Highest z reached, m; `None` for a start the Jacobi bound excludes (not run).
+    pub z_max: Option<f64>,
+    /// Jacobi integral of the start, J/kg.
+    pub jacobi: f64,
+    /// True when J₀ < −½ω²(b + ℓ)²: the start provably never reaches the web plane
+    /// ([`WhirlParams::may_reach_web`]), so it needs no run.
+    pub excluded: bool,
+    /// Highest z the Jacobi integral allows, −ℓ cos θ_max, m
+    /// ([`WhirlParams::highest_reachable_theta`]).
+    pub z_bound: f64,
 }
 
 /// The whirl for ω from 5 to 13 over a grid of initial conditions: which runs reach z > 0
-/// (the body touching the web, §3.2), and when.
+/// (the body touching the web, §3.2), and when. Starts the Jacobi bound excludes are not
+/// integrated: they provably stay below the web.
 pub fn whirl_contacts(sizes: &SweepSizes) -> (Vec<WhirlContact>, String) {
-    let omegas = linspace(5.0, 13.0, sizes.omegas);
+    let (lo, hi) = paper::WHIRL_OMEGA_RANGE;
+    let omegas = linspace(lo, hi, sizes.omegas);
     let mut starts = Vec::new();
     for theta in linspace(0.02, 1.2, sizes.whirl_thetas) {
         for theta_dot in [0.0, 2.5, 5.0, 10.0] {
@@ -365,42 +419,66 @@ pub fn whirl_contacts(sizes: &SweepSizes) -> (Vec<WhirlContact>, String) {
         .par_iter()
         .map(|&(omega, initial)| {
             let params = WhirlParams::paper(omega);
-            let run = whirl::solve(&params, &initial, 20.0, &settings(), Formulation::Cartesian);
+            let jacobi = params.initial_jacobi(&initial);
+            let z_bound = params
+                .highest_reachable_theta(jacobi)
+                .map_or(f64::NAN, |theta| -params.leg_length * theta.cos());
+            let excluded = !params.may_reach_web(&initial);
+            let (first_contact, z_max) = if excluded {
+                (None, None)
+            } else {
+                let run = whirl::solve(
+                    &params,
+                    &initial,
+                    paper::FIGURE_4_DURATION,
+                    &settings(),
+                    Formulation::Cartesian,
+                );
+                let first_contact = run
+                    .samples
+                    .iter()
+                    .find(|s| s.position[2] > 0.0)
+                    .map(|s| s.t);
+                let z_max = run
+                    .samples
+                    .iter()
+                    .map(|s| s.position[2])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                (first_contact, Some(z_max))
+            };
             bar.inc(1);
-            let first_contact = run
-                .samples
-                .iter()
-                .find(|s| s.position[2] > 0.0)
-                .map(|s| s.t);
-            let z_max = run
-                .samples
-                .iter()
-                .map(|s| s.position[2])
-                .fold(f64::NEG_INFINITY, f64::max);
             WhirlContact {
                 omega,
                 initial,
                 first_contact,
                 z_max,
+                jacobi,
+                excluded,
+                z_bound,
             }
         })
         .collect();
     bar.finish_and_clear();
-    let mut csv =
-        String::from("omega,theta0,theta_dot0,zeta0,zeta_dot0,touches_web,first_contact_s,z_max\n");
+    let mut csv = String::from(
+        "omega,theta0,theta_dot0,zeta0,zeta_dot0,jacobi0,jacobi_web_plane,excluded_by_jacobi,z_bound,touches_web,first_contact_s,z_max\n",
+    );
     for r in &results {
         let i = r.initial;
         let contact = r.first_contact.map(|t| t.to_string()).unwrap_or_default();
+        let z_max = r.z_max.map(|z| z.to_string()).unwrap_or_default();
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{contact},{}",
+            "{},{},{},{},{},{},{},{},{},{},{contact},{z_max}",
             r.omega,
             i.theta,
             i.theta_dot,
             i.zeta,
             i.zeta_dot,
+            r.jacobi,
+            WhirlParams::paper(r.omega).web_plane_jacobi(),
+            r.excluded,
+            r.z_bound,
             r.first_contact.is_some(),
-            r.z_max
         );
     }
     (results, csv)
@@ -441,9 +519,9 @@ pub fn shake_dissipation(sizes: &SweepSizes) -> (Vec<DampingCell>, String) {
             let run = shake::solve(
                 &params,
                 &ShakeInitial {
-                    x: 0.001,
+                    x: paper::FIGURE_2_X0,
                     vx: 0.0,
-                    phi: 0.0,
+                    phi: paper::PHI_MINUS,
                 },
                 20.0,
                 &settings(),
