@@ -279,3 +279,37 @@ fn box_and_loop_readings_follow_the_cells() {
     });
     assert_eq!(trend.verdict == claims::Verdict::Agrees, rising);
 }
+
+#[test]
+fn hanging_pendulum_is_stable_so_the_lagrangian_is_t_minus_mgz() {
+    // The printed L = T + mgz (z = −ℓ cos θ) would make θ = 0 a maximum of the potential;
+    // eq. (31), which the model integrates, keeps the body swinging about it.
+    let p = WhirlParams::paper(0.0);
+    let s = WhirlInitial {
+        theta: 0.01,
+        theta_dot: 0.0,
+        zeta: 0.0,
+        zeta_dot: 0.0,
+    };
+    let run = whirl::solve(&p, &s, 5.0, &tight(), Formulation::Cartesian);
+    let x: Vec<f64> = run.samples.iter().map(|s| s.position[0]).collect();
+    let vx: Vec<f64> = run
+        .samples
+        .windows(2)
+        .map(|w| (w[1].position[0] - w[0].position[0]) / (w[1].t - w[0].t))
+        .collect();
+    let highest = run
+        .samples
+        .iter()
+        .map(|s| s.theta)
+        .fold(0.0, f64::max);
+    assert!(highest < 0.01 + 1e-9, "θ grew to {highest}");
+    let f = analysis::frequency(&analysis::turning_points(
+        &run.times()[..vx.len()],
+        &x[..vx.len()],
+        &vx,
+    ))
+    .unwrap();
+    let expected = (p.gravity / p.leg_length).sqrt() / TAU;
+    assert!((f / expected - 1.0).abs() < 1e-3, "{f} vs {expected}");
+}

@@ -366,7 +366,7 @@ fn shake_claims(out: &mut Vec<Claim>) {
         "§3.1 after eq. (26)",
         "ℓ₀ = z₀/2 is reasonable: strands allow around 300 % extension",
         format!("≤ {:.0} %", 100.0 * paper::SILK_EXTENSION_LIMIT),
-        Some(paper::SILK_EXTENSION_LIMIT),
+        None,
         format!(
             "{:.0} % at rest, {:.0} % at most over Figure 2",
             100.0 * (p.strand_length(0.0, 0.0) / p.natural_length - 1.0),
@@ -423,6 +423,25 @@ fn shake_claims(out: &mut Vec<Claim>) {
         format!("{:.4} mm", gain * 1e3),
         Some(gain),
         agrees((gain - 2.0 * h * phi_plus.sin()).abs() < 1e-6),
+        N_29,
+    ));
+    // Each half swing with posture φ maps a turning point x to 2h sin φ − x.
+    let mirror = run
+        .switches
+        .windows(2)
+        .map(|w| (w[1].x - (2.0 * p.swing_centre(w[0].phi_after) - w[0].x)).abs())
+        .fold(0.0, f64::max);
+    out.push(claim(
+        "§3.1",
+        "each half swing is symmetric about h sin φ: (x, 0) → (2h sin φ − x, 0)",
+        "(x, 0) → (−x, 0), (−x, 0) → (2h sin φ₊ + x, 0)".into(),
+        None,
+        format!(
+            "largest miss over Figure 2's {} swings: {mirror:.1e} m",
+            run.switches.len().saturating_sub(1)
+        ),
+        Some(mirror),
+        agrees(mirror < 1e-9),
         N_29,
     ));
     let others: Vec<(f64, f64, f64)> = [15.0f64, 45.0]
@@ -535,7 +554,7 @@ fn whirl_claims(out: &mut Vec<Claim>) {
     let rate = -(still.angular_acceleration(d, 0.0, 0.0, 0.0).0
         - still.angular_acceleration(-d, 0.0, 0.0, 0.0).0)
         / (2.0 * d);
-    // L = T + mgz with z = −ℓ cos θ gives ℓ²θ̈ = −∂(−mgℓ cos θ)… = +gℓ sin θ: rate −g/ℓ.
+    // L = T + mgz = T − mgℓ cos θ gives ℓθ̈ = +g sin θ: a restoring rate of −g/ℓ.
     let printed_rate = -still.gravity / still.leg_length;
     out.push(claim(
         "§3.2",
@@ -543,8 +562,9 @@ fn whirl_claims(out: &mut Vec<Claim>) {
         format!("hanging θ = 0 unstable: θ̈ = +{:.0} θ", -printed_rate),
         Some(printed_rate),
         format!("eq. (31) at ω = 0: θ̈ = −{rate:.1} θ (stable: L = T − mgz)"),
-        Some(-rate),
-        agrees((rate + printed_rate).abs() < 1e-6 * rate.abs()),
+        Some(rate),
+        // The printed L agrees with eq. (31) only if both give the same restoring rate.
+        agrees((rate - printed_rate).abs() < 1e-6 * rate.abs()),
         N_GRAVITY,
     ));
     let tight_settings = tight();
@@ -702,13 +722,41 @@ fn whirl_claims(out: &mut Vec<Claim>) {
         agrees(formula > resonance && (resonance - paper::PRINTED_RESONANCE).abs() < 0.05),
         N_EQUILIBRIA,
     ));
+    let wide = WhirlParams {
+        pivot_radius: 1.2 * w.leg_length,
+        ..w
+    };
+    let wide_pair = (1..=40)
+        .map(|i| {
+            WhirlParams {
+                omega: 10.0 * i as f64,
+                ..wide
+            }
+            .fold_pair()
+            .len()
+        })
+        .sum::<usize>();
+    out.push(claim(
+        "§3.2 eq. (33)",
+        "the pair exists only if b < ℓ",
+        "b < ℓ".into(),
+        None,
+        format!(
+            "b = 1.2ℓ: {wide_pair} pair members for ω = 10…400 rad/s (eq. 33 gives {})",
+            wide.fold_omega_formula()
+                .map_or("no fold".to_string(), |w| format!("{w:.2}"))
+        ),
+        None,
+        agrees(wide_pair == 0 && wide.fold_omega_formula().is_none()),
+        N_EQUILIBRIA,
+    ));
     let top = WhirlParams::paper(w_hi);
     let pair_at_top = top.fold_pair().len();
     out.push(claim(
         "§3.2",
         "ω < 13 ensures the pair does not exist and the system is not close to resonance",
         format!("ω < {w_hi}"),
-        Some(w_hi),
+        None,
         format!(
             "{pair_at_top} pair member(s) at ω = {w_hi}; ω/√(g/ℓ) = {:.2}",
             w_hi / resonance
@@ -810,6 +858,29 @@ fn vibrate_claims(out: &mut Vec<Claim>) {
         format!("|F| = {centre_force:.1e} N; tensions within {tension_error:.1e} of ka"),
         Some(centre_force),
         agrees(centre_force < 1e-15 && tension_error < 1e-12),
+        N_16,
+    ));
+    let ring = |r: f64| {
+        (0..360)
+            .map(|i| {
+                let angle = TAU * i as f64 / 360.0;
+                web.taut_count(r * angle.cos(), r * angle.sin())
+            })
+            .min()
+            .unwrap_or(0)
+    };
+    let (inside, outside) = (ring(0.99 * a), ring(1.01 * a));
+    out.push(claim(
+        "§2.3",
+        "for sufficiently small perturbations every strand stays taut",
+        "all taut near the centre".into(),
+        None,
+        format!(
+            "fewest taut strands: {inside} of {} on the ring r = 0.99a, {outside} on r = 1.01a",
+            web.strand_count()
+        ),
+        None,
+        agrees(inside == web.strand_count() && outside < web.strand_count()),
         N_16,
     ));
     for n in paper::DISCUSSION_STRING_COUNTS {
@@ -1022,6 +1093,18 @@ fn continuum_claims(out: &mut Vec<Claim>) {
         agrees((integral / closed - 1.0).abs() < 1e-12),
         N_HOLD,
     ));
+    let many = cw.radial_force_strings(0.02, 4096);
+    let integral22 = cw.radial_force(0.02, ForceEvaluation::Quadrature);
+    out.push(claim(
+        "§2.3 eqs. (17)–(22)",
+        "the strand force's radial component (20), integrated over the taut hoop",
+        format!("{integral22:.9} N (eq. 22, r = 20 mm)"),
+        Some(integral22),
+        format!("{many:.9} N (4096 strands of eq. 15, stiffness 2πk/4096)"),
+        Some(many),
+        agrees((many / integral22 - 1.0).abs() < 1e-9),
+        N_HOLD,
+    ));
     let r = 1e-5;
     let stiffness = -cw.radial_force(r, ForceEvaluation::ClosedForm) / r;
     out.push(claim(
@@ -1111,6 +1194,18 @@ fn continuum_claims(out: &mut Vec<Claim>) {
         .collect();
     let measured = analysis::frequency(&analysis::turning_points(&run.times(), &radius, &rate))
         .unwrap_or(f64::NAN);
+    let momentum: Vec<f64> = run.samples.iter().map(|s| s.x * s.vy - s.y * s.vx).collect();
+    let momentum_drift = analysis::drift(&momentum) / momentum[0].abs();
+    out.push(claim(
+        "§3.3 eq. (37)",
+        "r²θ̇ = H, the initial angular momentum per unit mass",
+        "constant".into(),
+        None,
+        format!("relative change {momentum_drift:.1e} over 1 s on a near-circular orbit"),
+        Some(momentum_drift),
+        agrees(momentum_drift < 1e-9),
+        N_HOLD,
+    ));
     out.push(claim(
         "§3.3 after eq. (38)",
         "radial oscillation frequency (1/2π)√(2A)",

@@ -670,14 +670,14 @@ fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
         });
     let _ = write!(
         text,
-        " Both answers depend on the starts. Starts at rest give {} box orbits in every cell (from {} to {} over all webs and tensions), so the level is set by how many starts carry an impetus (two thirds here) and how large it is: in the tensest webs the box share is ",
+        " Both answers depend on the starts. Starts at rest give {} box orbits, so the level is set by how many starts carry an impetus ({} of the {} speeds here) and how large it is: in the tensest webs the box share is ",
         if at_rest.0 == at_rest.1 {
-            pct(at_rest.0)
+            format!("{} of the", pct(at_rest.0))
         } else {
-            "mostly".into()
+            format!("{}–{} of the", pct(at_rest.0), pct(at_rest.1))
         },
-        pct(at_rest.0),
-        pct(at_rest.1)
+        impetus.len() - 1,
+        impetus.len()
     );
     let by_speed: Vec<String> = impetus[1..]
         .iter()
@@ -704,10 +704,39 @@ fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
             ))
         })
         .collect();
+    // The level again, counting only the starts with an impetus.
+    let moving: Vec<&&sweeps::OrbitCell> = tensest
+        .iter()
+        .filter(|c| {
+            let shares: Vec<f64> = impetus[1..].iter().map(|&v| share_at(c, v)).collect();
+            shares.iter().sum::<f64>() / shares.len() as f64 > 0.5
+        })
+        .collect();
+    let names = |cells: &[&&sweeps::OrbitCell]| {
+        if cells.is_empty() {
+            "none of the webs".to_string()
+        } else {
+            cells
+                .iter()
+                .map(|c| c.strings.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+                + " strings"
+        }
+    };
     let _ = write!(
         text,
-        "; by ring, {}. With only starts at rest the answer would be \"always box\" at every tension; with only the strong impetus it is decided by the impetus, not the tension. The sweep therefore supports the level reading for some webs under these starts, and refutes the trend.",
-        rings.join("; ")
+        "; by ring, {}. So the level reading turns on the mix of starts: with starts at rest only, every web would be \"box\" at every tension; counting only the starts with an impetus, box orbits are the majority in the tensest web for {}; with this sweep's mix, for {}. The trend reading does not depend on the mix in this way, because the starts at rest are box orbits at every tension: {}.",
+        rings.join("; "),
+        names(&moving),
+        names(&majority),
+        if trend.iter().all(|d| *d < 0.0) {
+            "the data refute it"
+        } else if trend.iter().all(|d| *d > 0.0) {
+            "the data support it"
+        } else {
+            "the data are mixed"
+        }
     );
     text
 }
@@ -737,8 +766,13 @@ fn jacobi_text(contacts: &[sweeps::WhirlContact]) -> String {
             String::new()
         } else {
             format!(
-                "The {} runs integrated all stay below their Jacobi height bound −ℓ cos θ_max (largest z_max − bound: {:.2e} m). ",
+                "Of the {} runs integrated, {} (largest z_max − bound: {:.2e} m). ",
                 run.len(),
+                if margin <= 0.0 {
+                    "every one stays below its Jacobi height bound −ℓ cos θ_max"
+                } else {
+                    "some exceed their Jacobi height bound −ℓ cos θ_max, by the solver's error at most"
+                },
                 margin
             )
         }
@@ -941,7 +975,7 @@ fn sweep_figures(
                 .map(|c| c.first_contact.unwrap_or(f64::INFINITY))
                 .fold(f64::INFINITY, f64::min);
             format!(
-                "{} of {} runs touch the web. The lowest ω at which any start does is {lowest} rad/s; the share of touching starts rises from {:.0} % at ω = {} to {:.0} % at ω = {}; the earliest contact is at t = {earliest:.2} s. Faster whirling brings the body to the web: a dynamical limit on the speed of actuation, as §3.2 suggests.",
+                "{} of the {} starts touch the web. The lowest ω at which any start does is {lowest} rad/s; the share of touching starts rises from {:.0} % at ω = {} to {:.0} % at ω = {}; the earliest contact is at t = {earliest:.2} s. Faster whirling brings the body to the web: a dynamical limit on the speed of actuation, as §3.2 suggests.",
                 touching.len(),
                 contacts.len(),
                 100.0 * fraction[0],
