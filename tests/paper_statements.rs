@@ -298,11 +298,7 @@ fn hanging_pendulum_is_stable_so_the_lagrangian_is_t_minus_mgz() {
         .windows(2)
         .map(|w| (w[1].position[0] - w[0].position[0]) / (w[1].t - w[0].t))
         .collect();
-    let highest = run
-        .samples
-        .iter()
-        .map(|s| s.theta)
-        .fold(0.0, f64::max);
+    let highest = run.samples.iter().map(|s| s.theta).fold(0.0, f64::max);
     assert!(highest < 0.01 + 1e-9, "θ grew to {highest}");
     let f = analysis::frequency(&analysis::turning_points(
         &run.times()[..vx.len()],

@@ -1194,7 +1194,11 @@ fn continuum_claims(out: &mut Vec<Claim>) {
         .collect();
     let measured = analysis::frequency(&analysis::turning_points(&run.times(), &radius, &rate))
         .unwrap_or(f64::NAN);
-    let momentum: Vec<f64> = run.samples.iter().map(|s| s.x * s.vy - s.y * s.vx).collect();
+    let momentum: Vec<f64> = run
+        .samples
+        .iter()
+        .map(|s| s.x * s.vy - s.y * s.vx)
+        .collect();
     let momentum_drift = analysis::drift(&momentum) / momentum[0].abs();
     out.push(claim(
         "§3.3 eq. (37)",

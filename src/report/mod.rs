@@ -670,11 +670,16 @@ fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
         });
     let _ = write!(
         text,
-        " Both answers depend on the starts. Starts at rest give {} box orbits, so the level is set by how many starts carry an impetus ({} of the {} speeds here) and how large it is: in the tensest webs the box share is ",
+        " Both answers depend on the starts. {} of the starts at rest are box orbits{}, so the level is set by how many starts carry an impetus ({} of the {} speeds here) and how large it is: in the tensest webs the box share is ",
         if at_rest.0 == at_rest.1 {
-            format!("{} of the", pct(at_rest.0))
+            pct(at_rest.0)
         } else {
-            format!("{}–{} of the", pct(at_rest.0), pct(at_rest.1))
+            format!("Between {} and {}", pct(at_rest.0), pct(at_rest.1))
+        },
+        if at_rest.0 == at_rest.1 {
+            " in every cell"
+        } else {
+            ", depending on the cell"
         },
         impetus.len() - 1,
         impetus.len()
@@ -726,10 +731,16 @@ fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
     };
     let _ = write!(
         text,
-        "; by ring, {}. So the level reading turns on the mix of starts: with starts at rest only, every web would be \"box\" at every tension; counting only the starts with an impetus, box orbits are the majority in the tensest web for {}; with this sweep's mix, for {}. The trend reading does not depend on the mix in this way, because the starts at rest are box orbits at every tension: {}.",
+        "; by ring, {}. So the level reading turns on the mix of starts: with starts at rest only, {}; counting only the starts with an impetus, box orbits are the majority in the tensest web for {}; with this sweep's mix, for {}. The trend reading turns on the mix far less (the box share of the starts at rest varies by {} across all cells): {}.",
         rings.join("; "),
+        if at_rest.0 > 0.5 {
+            "box orbits would be the majority in every web at every tension"
+        } else {
+            "box orbits would not always be the majority"
+        },
         names(&moving),
         names(&majority),
+        pct(at_rest.1 - at_rest.0),
         if trend.iter().all(|d| *d < 0.0) {
             "the data refute it"
         } else if trend.iter().all(|d| *d > 0.0) {
