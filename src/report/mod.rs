@@ -504,6 +504,7 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
     let (damping, damping_csv) = sweeps::shake_dissipation(sizes);
     write_file(dir, "sweeps/shake-damping.csv", &damping_csv, &mut files)?;
     let mut conclusions = sweep_figures(dir, &orbits, &stab, &contacts, &damping)?;
+    claims.extend(claims::sweep_claims(&orbits, &contacts));
     // The web in three dimensions: in-plane against out-of-plane motion (§4).
     let web3d_dir = dir.join("web3d");
     conclusions.web3d = web3d::run(&web3d_dir, options.quick)
@@ -537,6 +538,196 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
         seconds,
         files,
     })
+}
+
+/// The Discussion's "box orbits appear more often than loop orbits in tense webs", read two
+/// ways — as a level in the tensest web swept, and as a trend with tension — and how the
+/// answer depends on the starts (every number from the sweep's cells).
+fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
+    let pct = |f: f64| format!("{:.0} %", 100.0 * f);
+    let webs: Vec<usize> = crate::model::paper::DISCUSSION_STRING_COUNTS.to_vec();
+    let tensest: Vec<&sweeps::OrbitCell> = webs
+        .iter()
+        .filter_map(|&n| {
+            orbits
+                .iter()
+                .filter(|c| c.strings == n)
+                .max_by(|a, b| a.stretch.total_cmp(&b.stretch))
+        })
+        .collect();
+    let Some(top) = tensest.first() else {
+        return "No cells to conclude from.".into();
+    };
+    let list = |cells: &[&&sweeps::OrbitCell], value: &dyn Fn(&sweeps::OrbitCell) -> f64| {
+        cells
+            .iter()
+            .map(|c| format!("{} ({})", c.strings, pct(value(c))))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (majority, minority): (Vec<&&sweeps::OrbitCell>, Vec<&&sweeps::OrbitCell>) =
+        tensest.iter().partition(|c| c.box_fraction > 0.5);
+    let mut text = format!(
+        "The Discussion's \"box orbits appear more often than loop orbits in tense webs\" can be read two ways. **As a level** — in the tensest web swept (a = {:.0} mm) box orbits outnumber loop orbits — it ",
+        1e3 * top.stretch
+    );
+    text.push_str(&match (majority.is_empty(), minority.is_empty()) {
+        (false, true) => format!(
+            "holds for every web: {} strings.",
+            list(&majority, &|c| c.box_fraction)
+        ),
+        (true, false) => format!(
+            "fails for every web: {} strings.",
+            list(&minority, &|c| c.box_fraction)
+        ),
+        _ => format!(
+            "holds for {} strings but not for {} strings.",
+            list(&majority, &|c| c.box_fraction),
+            list(&minority, &|c| c.box_fraction)
+        ),
+    });
+    text.push_str(" **As a trend** — box orbits become more common as the web is tensed — it ");
+    text.push_str(if trend.iter().all(|d| *d < 0.0) {
+        "is refuted for every web: box orbits become rarer as the tension grows (the numbers above)."
+    } else if trend.iter().all(|d| *d > 0.0) {
+        "holds for every web."
+    } else {
+        "holds for some webs and not others."
+    });
+    // Dependence on the starts: by impetus over all cells, and by ring in the tensest webs.
+    let impetus = sweeps::orbit_impetus();
+    let share_at = |c: &sweeps::OrbitCell, v: f64| {
+        c.by_impetus
+            .iter()
+            .find(|(speed, _)| *speed == v)
+            .map_or(f64::NAN, |(_, f)| *f)
+    };
+    let at_rest = orbits
+        .iter()
+        .map(|c| share_at(c, impetus[0]))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), f| {
+            (lo.min(f), hi.max(f))
+        });
+    let _ = write!(
+        text,
+        " Both answers depend on the starts. {} of the starts at rest are box orbits{}, so the level is set by how many starts carry an impetus ({} of the {} speeds here) and how large it is: in the tensest webs the box share is ",
+        if at_rest.0 == at_rest.1 {
+            pct(at_rest.0)
+        } else {
+            format!("Between {} and {}", pct(at_rest.0), pct(at_rest.1))
+        },
+        if at_rest.0 == at_rest.1 {
+            " in every cell"
+        } else {
+            ", depending on the cell"
+        },
+        impetus.len() - 1,
+        impetus.len()
+    );
+    let by_speed: Vec<String> = impetus[1..]
+        .iter()
+        .map(|&v| {
+            format!(
+                "{} with {v} m/s",
+                list(&tensest.iter().collect::<Vec<_>>(), &|c| share_at(c, v))
+            )
+        })
+        .collect();
+    text.push_str(&by_speed.join(" and "));
+    text.push_str(" (strings, box share)");
+    let rings: Vec<String> = tensest
+        .iter()
+        .filter_map(|c| {
+            let (inner, outer) = (c.by_ring.first()?, c.by_ring.last()?);
+            Some(format!(
+                "{} strings {} on the {:.0} mm ring, {} on the {:.0} mm ring",
+                c.strings,
+                pct(inner.1),
+                1e3 * inner.0,
+                pct(outer.1),
+                1e3 * outer.0
+            ))
+        })
+        .collect();
+    // The level again, counting only the starts with an impetus.
+    let moving: Vec<&&sweeps::OrbitCell> = tensest
+        .iter()
+        .filter(|c| {
+            let shares: Vec<f64> = impetus[1..].iter().map(|&v| share_at(c, v)).collect();
+            shares.iter().sum::<f64>() / shares.len() as f64 > 0.5
+        })
+        .collect();
+    let names = |cells: &[&&sweeps::OrbitCell]| {
+        if cells.is_empty() {
+            "none of the webs".to_string()
+        } else {
+            cells
+                .iter()
+                .map(|c| c.strings.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+                + " strings"
+        }
+    };
+    let _ = write!(
+        text,
+        "; by ring, {}. So the level reading turns on the mix of starts: with starts at rest only, {}; counting only the starts with an impetus, box orbits are the majority in the tensest web for {}; with this sweep's mix, for {}. The trend reading turns on the mix far less (the box share of the starts at rest varies by {} across all cells): {}.",
+        rings.join("; "),
+        if at_rest.0 > 0.5 {
+            "box orbits would be the majority in every web at every tension"
+        } else {
+            "box orbits would not always be the majority"
+        },
+        names(&moving),
+        names(&majority),
+        pct(at_rest.1 - at_rest.0),
+        if trend.iter().all(|d| *d < 0.0) {
+            "the data refute it"
+        } else if trend.iter().all(|d| *d > 0.0) {
+            "the data support it"
+        } else {
+            "the data are mixed"
+        }
+    );
+    text
+}
+
+/// What the Jacobi bound settles before any run of the whirl-contact sweep: how many grid
+/// points it excludes, the least ω for a start at rest below the pivot, and whether the runs
+/// respect the height bound (docs/paper-notes.md, Figure 4c).
+fn jacobi_text(contacts: &[sweeps::WhirlContact]) -> String {
+    use crate::model::whirl::{WhirlInitial, WhirlParams};
+    let excluded = contacts.iter().filter(|c| c.excluded).count();
+    let run: Vec<&sweeps::WhirlContact> = contacts.iter().filter(|c| !c.excluded).collect();
+    let margin = run
+        .iter()
+        .filter_map(|c| Some(c.z_max? - c.z_bound))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let any = WhirlParams::paper(crate::model::paper::FIGURE_4C_OMEGA);
+    let at_rest = any.least_omega_to_reach_web(&WhirlInitial {
+        theta: 0.0,
+        theta_dot: 0.0,
+        zeta: 0.0,
+        zeta_dot: 0.0,
+    });
+    format!(
+        "The Jacobi integral J is conserved in the pivot's rotating frame and its least value on the web plane is −½ω²(b + ℓ)², so a start with J₀ below that can never touch the web (docs/paper-notes.md). That bound excludes {excluded} of the {} grid points before any integration; they were not run. A start at rest below the pivot needs ω ≥ √(2g/(ℓ + 2b)) = {at_rest:.2} rad/s, above the whole range swept, so every contact below needs an initial swing. {}",
+        contacts.len(),
+        if run.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "Of the {} runs integrated, {} (largest z_max − bound: {:.2e} m). ",
+                run.len(),
+                if margin <= 0.0 {
+                    "every one stays below its Jacobi height bound −ℓ cos θ_max"
+                } else {
+                    "some exceed their Jacobi height bound −ℓ cos θ_max, by the solver's error at most"
+                },
+                margin
+            )
+        }
+    )
 }
 
 /// The sweeps' conclusions, each a sentence backed by the numbers.
@@ -586,14 +777,7 @@ fn sweep_figures(
             );
         }
     }
-    let verdict = if trend.iter().all(|d| *d > 0.0) {
-        "Box orbits become more common as the web is tensed for every web: this confirms the Discussion's statement."
-    } else if trend.iter().all(|d| *d < 0.0) {
-        "Box orbits become less common as the web is tensed, for every web: this refutes the Discussion's statement (for these starts)."
-    } else {
-        "The trend differs between webs, so the Discussion's statement holds only for some of them."
-    };
-    orbit_text.push_str(verdict);
+    orbit_text.push_str(&box_loop_readings(orbits, &trend));
     plot::render(
         &dir.join("orbits-vs-tension.png"),
         &[Panel {
@@ -726,7 +910,8 @@ fn sweep_figures(
         },
     ];
     plot::render(&dir.join("whirl-contacts.png"), &panels, 2, (620, 480))?;
-    let whirl_text = match touching
+    let mut whirl_text = jacobi_text(contacts);
+    whirl_text.push_str(&match touching
         .iter()
         .map(|c| c.omega)
         .fold(None, |m: Option<f64>, w| Some(m.map_or(w, |m| m.min(w))))
@@ -743,7 +928,7 @@ fn sweep_figures(
                 .map(|c| c.first_contact.unwrap_or(f64::INFINITY))
                 .fold(f64::INFINITY, f64::min);
             format!(
-                "{} of {} runs touch the web. The lowest ω at which any start does is {lowest} rad/s; the share of touching starts rises from {:.0} % at ω = {} to {:.0} % at ω = {}; the earliest contact is at t = {earliest:.2} s. Faster whirling brings the body to the web: a dynamical limit on the speed of actuation, as §3.2 suggests.",
+                "{} of the {} starts touch the web. The lowest ω at which any start does is {lowest} rad/s; the share of touching starts rises from {:.0} % at ω = {} to {:.0} % at ω = {}; the earliest contact is at t = {earliest:.2} s. Faster whirling brings the body to the web: a dynamical limit on the speed of actuation, as §3.2 suggests.",
                 touching.len(),
                 contacts.len(),
                 100.0 * fraction[0],
@@ -752,7 +937,7 @@ fn sweep_figures(
                 omegas[omegas.len() - 1]
             )
         }
-    };
+    });
 
     // Damping.
     let swinging: Vec<&sweeps::DampingCell> =
@@ -882,9 +1067,12 @@ fn readme(
             })
             .collect();
         let verdict = match cl.verdict {
-            claims::Verdict::Agrees => "agrees".to_string(),
+            claims::Verdict::Agrees => format!("agrees ([note](../paper-notes.md#{anchor}))"),
             claims::Verdict::Disagrees => {
                 format!("**disagrees** ([derivation](../paper-notes.md#{anchor}))")
+            }
+            claims::Verdict::NotSharp => {
+                format!("agrees, not sharp ([derivation](../paper-notes.md#{anchor}))")
             }
         };
         let diff = cl
@@ -929,7 +1117,12 @@ fn readme(
     let _ = writeln!(s, "## Open questions, measured\n");
     let _ = writeln!(
         s,
-        "### Box versus loop orbits against web tension (§4)\n\n![orbits](orbits-vs-tension.png)\n\nStarts on rings of radius 10–50 mm (within a leg-span), at rest or with a tangential impetus of 0.03 m/s (Figure 5b's) or 0.1 m/s, 3 s each; eq. (36)'s web with the pre-stretch a varied. Raw results: [sweeps/orbits-vs-tension.csv](sweeps/orbits-vs-tension.csv).\n\n{}\n",
+        "### Box versus loop orbits against web tension (§4)\n\n![orbits](orbits-vs-tension.png)\n\nStarts on rings of radius {:.0}–{:.0} mm (within a leg-span), at rest or with a tangential impetus of {} m/s (Figure 5b's) or {} m/s, {} s each; eq. (36)'s web with the pre-stretch a varied. Raw results: [sweeps/orbits-vs-tension.csv](sweeps/orbits-vs-tension.csv).\n\n{}\n",
+        1e3 * sweeps::INNER_RING,
+        1e3 * crate::model::paper::LEG_SPAN,
+        sweeps::orbit_impetus()[1],
+        sweeps::orbit_impetus()[2],
+        crate::model::paper::FIGURE_5_DURATION,
         c.orbits
     );
     let _ = writeln!(
