@@ -6,6 +6,7 @@
 //! scene; the scene overrides the paper's defaults.
 
 use crate::model::continuum::ContinuumWeb;
+use crate::model::paper;
 use crate::model::shake::{ShakeInitial, ShakeParams, Strategy};
 use crate::model::vibrate::{StrandWeb, VibrateInitial, Web};
 use crate::model::web3d::{Web3dInitial, Web3dParams, Web3dStrategy};
@@ -601,7 +602,7 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
         x: c.number(
             "shake.x0",
             s.x0,
-            0.001,
+            paper::FIGURE_2_X0,
             "[-anchor_height, anchor_height]",
             |v| v.abs() <= params.anchor_height,
         )?,
@@ -626,7 +627,7 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
             .to_radians(),
     };
     let default_name = format!("fig2-{}", strategy.name());
-    let run = run_settings(&c, raw.run.clone(), 0.5)?;
+    let run = run_settings(&c, raw.run.clone(), paper::FIGURE_2_DURATION)?;
     Ok(ShakeScene {
         name: scene_name(&raw, file, &default_name),
         run,
@@ -641,7 +642,7 @@ pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlSce
     let raw = read(file, Motion::Whirl)?;
     let c = Checker { file, overrides };
     let w = raw.whirl.clone().unwrap_or_default();
-    let paper = WhirlParams::paper(9.0);
+    let paper = WhirlParams::paper(paper::FIGURE_4B_OMEGA);
     let params = WhirlParams {
         gravity: c.number("whirl.gravity", w.gravity, paper.gravity, "[0, ∞)", |v| {
             v >= 0.0
@@ -687,7 +688,7 @@ pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlSce
         zeta_dot: ic[3],
     };
     let default_name = format!("omega{}", params.omega);
-    let run = run_settings(&c, raw.run.clone(), 20.0)?;
+    let run = run_settings(&c, raw.run.clone(), paper::FIGURE_4_DURATION)?;
     Ok(WhirlScene {
         name: scene_name(&raw, file, &default_name),
         run,
@@ -774,7 +775,7 @@ pub fn load_vibrate(
     let web = match kind {
         WebKind::Regular | WebKind::Continuum => {
             // a > 0 is the model's assumption that the web is pre-stretched (§2.3).
-            let stretch = c.positive("vibrate.stretch", v.stretch, 0.03)?;
+            let stretch = c.positive("vibrate.stretch", v.stretch, paper::PRESTRETCH)?;
             if kind == WebKind::Continuum {
                 Web::Continuum(ContinuumWeb {
                     mass,
@@ -841,7 +842,7 @@ pub fn load_vibrate(
             ),
         ));
     }
-    let run = run_settings(&c, raw.run.clone(), 3.0)?;
+    let run = run_settings(&c, raw.run.clone(), paper::FIGURE_5_DURATION)?;
     let default_name = match &web {
         Web::Continuum(_) => "continuum".to_string(),
         Web::Strands(w) => format!("strings{}", w.strand_count()),
@@ -1028,7 +1029,7 @@ pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dSce
             let stretch = c.number(
                 "web3d.stretch",
                 w.stretch,
-                0.03,
+                paper::PRESTRETCH,
                 &format!("(leg_length = {leg_length}, ∞) m"),
                 |v| v > leg_length,
             )?;
@@ -1076,7 +1077,14 @@ pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dSce
     let ic = c.list(
         "web3d.initial",
         w.initial,
-        &[0.02, 0.05, 0.001, 0.0, 0.0, 0.0],
+        &[
+            paper::FIGURE_5A_INITIAL[0],
+            paper::FIGURE_5A_INITIAL[2],
+            paper::FIGURE_2_X0,
+            0.0,
+            0.0,
+            0.0,
+        ],
         "x, y, z, vx, vy, vz",
     )?;
     // Every leg tip must stay short of its anchor, or the strand's direction flips.

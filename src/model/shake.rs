@@ -58,14 +58,15 @@ pub struct ShakeParams {
 impl ShakeParams {
     /// The paper's parameters (eqs. 25–27) with Figure 2's postures and the pumping strategy.
     pub fn paper() -> Self {
+        use super::paper;
         Self {
-            mass: 0.2e-3,
-            stiffness: 18.0 * std::f64::consts::PI * 1e-2,
-            natural_length: 0.1,
-            anchor_height: 0.2,
-            leg_length: 0.025,
-            phi_plus: 30f64.to_radians(),
-            phi_minus: 0.0,
+            mass: paper::SPIDER_MASS,
+            stiffness: paper::SHAKE_STIFFNESS,
+            natural_length: paper::SHAKE_NATURAL_LENGTH,
+            anchor_height: paper::ANCHOR_HEIGHT,
+            leg_length: paper::SHAKE_LEG_LENGTH,
+            phi_plus: paper::PHI_PLUS_DEG.to_radians(),
+            phi_minus: paper::PHI_MINUS,
             strategy: Strategy::Pump,
             damping: 0.0,
         }

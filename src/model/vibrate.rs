@@ -24,7 +24,14 @@ impl StrandWeb {
     /// Eq. (35): three strands at (ℓ₀ + a)(±√3/2, −½) and (ℓ₀ + a)(0, 1) — the regular
     /// 3-gon of [`StrandWeb::regular`] — with eq. (36)'s parameters.
     pub fn paper() -> Self {
-        Self::regular(3, 0.2e-3, 18.0 * PI * 1e-2, 0.17, 0.03)
+        use super::paper;
+        Self::regular(
+            paper::THREE_STRINGS,
+            paper::VIBRATE_MASS,
+            paper::VIBRATE_STIFFNESS,
+            paper::VIBRATE_NATURAL_LENGTH,
+            paper::PRESTRETCH,
+        )
     }
 
     /// A regular N-gon of frame points at radius ℓ₀ + a (§2.3), turned so that one strand
@@ -179,19 +186,19 @@ impl VibrateInitial {
     /// Figure 5a: (0.02, 0, 0.05, 0), a box orbit.
     pub fn figure_5a() -> Self {
         Self {
-            x: 0.02,
-            vx: 0.0,
-            y: 0.05,
-            vy: 0.0,
+            x: super::paper::FIGURE_5A_INITIAL[0],
+            vx: super::paper::FIGURE_5A_INITIAL[1],
+            y: super::paper::FIGURE_5A_INITIAL[2],
+            vy: super::paper::FIGURE_5A_INITIAL[3],
         }
     }
     /// Figure 5b: (0, 0.03, −0.02, 0), a loop orbit.
     pub fn figure_5b() -> Self {
         Self {
-            x: 0.0,
-            vx: 0.03,
-            y: -0.02,
-            vy: 0.0,
+            x: super::paper::FIGURE_5B_INITIAL[0],
+            vx: super::paper::FIGURE_5B_INITIAL[1],
+            y: super::paper::FIGURE_5B_INITIAL[2],
+            vy: super::paper::FIGURE_5B_INITIAL[3],
         }
     }
 }

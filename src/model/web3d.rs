@@ -169,15 +169,16 @@ impl Web3dParams {
     /// The paper's web lifted into 3D: eq. (35)'s three strands with eq. (36)'s values, the
     /// leg h = 0.025 m of eq. (25), Figure 2's postures φ₊ = 30°, φ₋ = 0, pumping.
     pub fn paper() -> Self {
+        use super::paper;
         Self::regular(
-            3,
-            0.2e-3,
-            18.0 * PI * 1e-2,
-            0.17,
-            0.03,
-            0.025,
-            30f64.to_radians(),
-            0.0,
+            paper::THREE_STRINGS,
+            paper::VIBRATE_MASS,
+            paper::VIBRATE_STIFFNESS,
+            paper::VIBRATE_NATURAL_LENGTH,
+            paper::PRESTRETCH,
+            paper::SHAKE_LEG_LENGTH,
+            paper::PHI_PLUS_DEG.to_radians(),
+            paper::PHI_MINUS,
             Web3dStrategy::Pump,
         )
     }

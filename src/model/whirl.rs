@@ -28,10 +28,11 @@ pub struct WhirlParams {
 impl WhirlParams {
     /// Eq. (34) with the given ω.
     pub fn paper(omega: f64) -> Self {
+        use super::paper;
         Self {
-            gravity: 9.8,
-            leg_length: 0.05,
-            pivot_radius: 0.025,
+            gravity: paper::GRAVITY,
+            leg_length: paper::WHIRL_LEG_LENGTH,
+            pivot_radius: paper::PIVOT_RADIUS,
             omega,
         }
     }
@@ -239,19 +240,19 @@ impl WhirlInitial {
     /// Figure 4a/4b: (0.04, 0.01, 0.01, 0.05).
     pub fn figure_4ab() -> Self {
         Self {
-            theta: 0.04,
-            theta_dot: 0.01,
-            zeta: 0.01,
-            zeta_dot: 0.05,
+            theta: super::paper::FIGURE_4AB_INITIAL[0],
+            theta_dot: super::paper::FIGURE_4AB_INITIAL[1],
+            zeta: super::paper::FIGURE_4AB_INITIAL[2],
+            zeta_dot: super::paper::FIGURE_4AB_INITIAL[3],
         }
     }
     /// Figure 4c: (0.02, 0.07, −0.05, 0.01).
     pub fn figure_4c() -> Self {
         Self {
-            theta: 0.02,
-            theta_dot: 0.07,
-            zeta: -0.05,
-            zeta_dot: 0.01,
+            theta: super::paper::FIGURE_4C_INITIAL[0],
+            theta_dot: super::paper::FIGURE_4C_INITIAL[1],
+            zeta: super::paper::FIGURE_4C_INITIAL[2],
+            zeta_dot: super::paper::FIGURE_4C_INITIAL[3],
         }
     }
 }
