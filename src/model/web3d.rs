@@ -16,7 +16,7 @@ use crate::outcome::{Event, Outcome, SolverStats, Switch};
 use crate::trajectory::{RunEnd, Solver, Trajectory, Web3dSample};
 use nalgebra::{Matrix2, Matrix3, Vector3};
 use std::cell::Cell;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 /// Unit normal n of the web plane z = 0 (the out-of-plane direction of §3.1's shaking).
 pub const NORMAL: [f64; 3] = [0.0, 0.0, 1.0];
