@@ -31,7 +31,7 @@ pub struct Web3dArgs {
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub leg: Option<f64>,
     /// Strategy: pump (φ₋ while ż < 0, φ₊ while ż > 0), damp (the opposite) or none (the
-    /// posture fixed at phi0) [default: pump].
+    /// posture held at φ₋, phi_minus_deg) [default: pump].
     #[arg(long, value_enum)]
     pub strategy: Option<Web3dStrategy>,
 }
