@@ -8,20 +8,28 @@
 //! 6e-12 at both for 1.6× the function evaluations (docs/validation.md). Every sample and
 //! every event time here comes from the dense output, so its accuracy is what matters.
 //!
-//! We drive the solver through our own [`Solout`] rather than the crate's `EventSolout`:
-//! that one skips root detection on the first accepted step and cannot change the state at
-//! an event, while the shake needs both (a turning point can fall in the first step, and
-//! the leg angle is switched there). Events are located on the dense output by Brent's
-//! method.
+//! The crate supplies the method (its `ButcherTableau::rkv989e`); this module drives it.
+//! The step control is the crate's own driver's, kept exactly (same error norm, controller
+//! constants, initial step, restarts), so every step is the one the accuracy figures of
+//! docs/validation.md were measured with (event-free runs reproduce that table; with
+//! events the root times differ in their last bits, docs/validation.md gives both).
+//! What changed is the cost (docs/benchmarks.md has the profiles): a grid sample from the
+//! crate's interpolant cost ~1,500 instructions (26 degree-9 polynomials by Horner, then
+//! 26 stage vectors summed component by component); here the interpolant is built once per
+//! step as a polynomial with vector coefficients, nine multiply-adds per sample. The
+//! derivative at a step's end is the interpolant's first extra stage (the crate computed
+//! it again), the ten extra stages are computed only for steps that hold a sample or an
+//! event, and the sample vectors are reserved up front.
+//!
+//! Events are located on the dense output by Brent's method, on the first accepted step too
+//! (a turning point can fall in it), and a handler may change the state there (the shake's
+//! leg angle) or stop the run; the run then restarts from the event.
 
 use crate::trajectory::RunEnd;
-use differential_equations::control::ControlFlag;
-use differential_equations::interpolate::Interpolation;
-use differential_equations::ode::{ODE, solve_ode};
-use differential_equations::prelude::ExplicitRungeKutta;
-use differential_equations::solout::Solout;
-use differential_equations::solution::Solution;
+use differential_equations::tableau::ButcherTableau;
 use nalgebra::SVector;
+use std::cell::Cell;
+use std::sync::OnceLock;
 
 /// A state vector of `N` components.
 pub type State<const N: usize> = SVector<f64, N>;
@@ -147,21 +155,105 @@ pub struct OdeRun<const N: usize> {
     pub end: OdeEnd<N>,
     /// Accepted solver steps.
     pub steps: usize,
+    /// Evaluations of the right-hand side, all of them (initial-step estimate, rejected
+    /// steps, interpolant stages and restarts included).
+    pub rhs_evaluations: usize,
 }
 
-struct RhsFn<F>(F);
+/// The Verner 9(8) "efficient" pair of `differential-equations` (`rkv989e`): 16 stages,
+/// 10 more for the ninth-order interpolant. Kept in the sparse form the loops below use.
+struct Tableau {
+    /// Nodes c_i of all 26 stages.
+    c: [f64; ALL_STAGES],
+    /// Nonzero a_ij of each stage as (j, a_ij), j increasing (the crate's summation order).
+    a: Vec<Vec<(usize, f64)>>,
+    /// Nonzero weights of the ninth-order solution, (i, b_i).
+    b: Vec<(usize, f64)>,
+    /// Nonzero weights of the embedded eighth-order solution, (i, b̂_i).
+    bh: Vec<(usize, f64)>,
+    /// Interpolant: y(t_prev + s h) = y_prev + h Σ_p s^(p+1) Σ_i bi_ip k_i, with the
+    /// nonzero bi_ip of each power p as (i, bi_ip).
+    bi: Vec<Vec<(usize, f64)>>,
+}
 
-impl<F, const N: usize> ODE<f64, State<N>> for RhsFn<F>
-where
-    F: Fn(f64, &State<N>) -> State<N>,
-{
-    fn diff(&self, t: f64, y: &State<N>, dydt: &mut State<N>) {
-        *dydt = (self.0)(t, y);
+const STAGES: usize = 16;
+const ALL_STAGES: usize = 26;
+/// Order of the method and degree of its interpolant.
+const DEGREE: usize = 9;
+
+fn tableau() -> &'static Tableau {
+    static TABLEAU: OnceLock<Tableau> = OnceLock::new();
+    TABLEAU.get_or_init(|| {
+        let t = ButcherTableau::<f64, STAGES, ALL_STAGES>::rkv989e();
+        let nonzero = |row: &[f64]| -> Vec<(usize, f64)> {
+            row.iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(j, v)| (j, *v))
+                .collect()
+        };
+        let bi = t.bi.expect("rkv989e has an interpolant");
+        Tableau {
+            c: t.c,
+            a: (0..ALL_STAGES).map(|i| nonzero(&t.a[i][..i])).collect(),
+            b: nonzero(&t.b),
+            bh: nonzero(&t.bh.expect("rkv989e is an embedded pair")),
+            bi: (0..DEGREE)
+                .map(|p| {
+                    let column: Vec<f64> = (0..ALL_STAGES).map(|i| bi[i][p]).collect();
+                    nonzero(&column)
+                })
+                .collect(),
+        }
+    })
+}
+
+/// The interpolant of one accepted step as a polynomial in s = (t − t_prev)/h:
+/// y(s) = y_prev + s (q₁ + s (q₂ + … + s q₉)). Built once per step that needs it, so that a
+/// sample costs nine vector multiply-adds instead of the 26 × 9 scalar Horner steps and 26
+/// vector updates of evaluating the tableau's form directly.
+struct Dense<const N: usize> {
+    t_prev: f64,
+    h: f64,
+    y_prev: State<N>,
+    q: [State<N>; DEGREE],
+}
+
+impl<const N: usize> Dense<N> {
+    fn new() -> Self {
+        Self {
+            t_prev: 0.0,
+            h: 1.0,
+            y_prev: State::zeros(),
+            q: [State::zeros(); DEGREE],
+        }
+    }
+
+    fn build(&mut self, tab: &Tableau, t_prev: f64, h: f64, y_prev: &State<N>, k: &[State<N>]) {
+        self.t_prev = t_prev;
+        self.h = h;
+        self.y_prev = *y_prev;
+        for (q, weights) in self.q.iter_mut().zip(&tab.bi) {
+            let mut sum = State::<N>::zeros();
+            for &(i, w) in weights {
+                sum += k[i] * w;
+            }
+            *q = sum * h;
+        }
+    }
+
+    fn at(&self, t: f64) -> State<N> {
+        let s = (t - self.t_prev) / self.h;
+        let mut acc = self.q[DEGREE - 1];
+        for q in self.q[..DEGREE - 1].iter().rev() {
+            acc = acc * s + q;
+        }
+        self.y_prev + acc * s
     }
 }
 
 /// The output strategy: grid samples from the dense output, event location, restarts.
-struct GridSolout<'a, const N: usize, E: Events<N>> {
+struct GridOutput<'a, const N: usize, E: Events<N>> {
     t0: f64,
     sample_dt: f64,
     next_sample: usize,
@@ -170,22 +262,34 @@ struct GridSolout<'a, const N: usize, E: Events<N>> {
     /// g_i at the end of the previous step; 0 means "sign not yet known" (just after a
     /// restart at a root of g_i), and such a function is not tested on the next step.
     last_g: Vec<f64>,
+    /// g_i at the end of the current step.
+    g: Vec<f64>,
     run: OdeRun<N>,
 }
 
-impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
+impl<const N: usize, E: Events<N>> GridOutput<'_, N, E> {
     fn sample_time(&self, k: usize) -> f64 {
         self.t0 + k as f64 * self.sample_dt
     }
 
-    /// Emit every grid sample in `(.., t_upto]` from the step's interpolant.
-    fn emit_until<I>(&mut self, t_upto: f64, t_curr: f64, y_curr: &State<N>, interp: &mut I)
-    where
-        I: Interpolation<f64, State<N>> + ?Sized,
-    {
-        // Grid points within 1e-9 of a step's end are taken from the step's end state, so
-        // a grid point that equals t_end is never lost to rounding.
-        let slack = 1e-9 * self.sample_dt;
+    /// Grid points within 1e-9 of a step's end are taken from the step's end state, so a
+    /// grid point that equals t_end is never lost to rounding.
+    fn slack(&self) -> f64 {
+        1e-9 * self.sample_dt
+    }
+
+    /// Whether emitting the samples up to `t_curr` needs the interpolant (a grid point
+    /// inside the step, not at its end).
+    fn sample_inside(&self, t_curr: f64) -> bool {
+        let ts = self.sample_time(self.next_sample);
+        let slack = self.slack();
+        ts <= t_curr + slack && ts <= self.t_end + slack && (ts - t_curr).abs() > slack
+    }
+
+    /// Emit every grid sample in `(.., t_upto]`: at `t_curr` itself `y_curr`, elsewhere the
+    /// interpolant (which the caller has built whenever [`Self::sample_inside`] said so).
+    fn emit_until(&mut self, t_upto: f64, t_curr: f64, y_curr: &State<N>, dense: &Dense<N>) {
+        let slack = self.slack();
         loop {
             let ts = self.sample_time(self.next_sample);
             if ts > t_upto + slack || ts > self.t_end + slack {
@@ -194,10 +298,7 @@ impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
             let y = if (ts - t_curr).abs() <= slack {
                 *y_curr
             } else {
-                match interp.interpolate(ts) {
-                    Ok(y) => y,
-                    Err(_) => break,
-                }
+                dense.at(ts)
             };
             self.run.t.push(ts);
             self.run.y.push(y);
@@ -206,24 +307,16 @@ impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
     }
 
     /// Brent's method on `g_index(t, y(t))` over `[a, b]` with `g(a) * g(b) < 0`.
-    fn locate<I>(
+    fn locate(
         &self,
         index: usize,
         mut a: f64,
         mut b: f64,
         mut fa: f64,
         mut fb: f64,
-        interp: &mut I,
-    ) -> f64
-    where
-        I: Interpolation<f64, State<N>> + ?Sized,
-    {
-        let g = |t: f64, interp: &mut I| -> f64 {
-            match interp.interpolate(t) {
-                Ok(y) => self.events.value(index, t, &y),
-                Err(_) => f64::NAN,
-            }
-        };
+        dense: &Dense<N>,
+    ) -> f64 {
+        let g = |t: f64| -> f64 { self.events.value(index, t, &dense.at(t)) };
         if fa.abs() < fb.abs() {
             std::mem::swap(&mut a, &mut b);
             std::mem::swap(&mut fa, &mut fb);
@@ -285,7 +378,7 @@ impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
             a = b;
             fa = fb;
             b += if d.abs() > tol { d } else { tol.copysign(m) };
-            fb = g(b, interp);
+            fb = g(b);
             if fb.is_nan() {
                 return a;
             }
@@ -294,86 +387,23 @@ impl<const N: usize, E: Events<N>> GridSolout<'_, N, E> {
     }
 }
 
-impl<const N: usize, E: Events<N>> Solout<f64, State<N>> for GridSolout<'_, N, E> {
-    fn solout<I>(
-        &mut self,
-        t_curr: f64,
-        t_prev: f64,
-        y_curr: &State<N>,
-        _y_prev: &State<N>,
-        interp: &mut I,
-        _solution: &mut Solution<f64, State<N>>,
-    ) -> ControlFlag<f64, State<N>>
-    where
-        I: Interpolation<f64, State<N>> + ?Sized,
-    {
-        if !y_curr.iter().all(|v| v.is_finite()) {
-            // Keep what was valid: samples before the step that went non-finite.
-            self.run.end = OdeEnd::NonFinite { t: t_curr };
-            return ControlFlag::Terminate;
-        }
-        if crate::interrupt::requested() {
-            // Stop before using this step: its samples and events are not located yet,
-            // and everything before it is already on the grid.
-            self.run.end = OdeEnd::Interrupted { t: t_prev };
-            return ControlFlag::Terminate;
-        }
-        if t_curr == t_prev {
-            // The initial call (or a restart): the sample at t0 and the signs of g.
-            self.emit_until(t_curr, t_curr, y_curr, interp);
-            for (i, g) in self.last_g.iter_mut().enumerate() {
-                *g = self.events.value(i, t_curr, y_curr);
-            }
-            return ControlFlag::Continue;
-        }
-        self.run.steps += 1;
-        // The earliest sign change of any event function in this step.
-        let mut first: Option<(usize, f64)> = None;
-        for i in 0..self.events.count() {
-            let g_prev = self.last_g[i];
-            let g_curr = self.events.value(i, t_curr, y_curr);
-            if g_prev != 0.0 && g_curr != 0.0 && g_prev.signum() != g_curr.signum() {
-                let root = self.locate(i, t_prev, t_curr, g_prev, g_curr, interp);
-                if first.is_none_or(|(_, t)| root < t) {
-                    first = Some((i, root));
-                }
-            }
-        }
-        let Some((index, t_event)) = first else {
-            self.emit_until(t_curr, t_curr, y_curr, interp);
-            for i in 0..self.events.count() {
-                self.last_g[i] = self.events.value(i, t_curr, y_curr);
-            }
-            return ControlFlag::Continue;
-        };
-        let y_event = interp.interpolate(t_event).unwrap_or(*y_curr);
-        self.emit_until(t_event, t_event, &y_event, interp);
-        self.run.events.push(LocatedEvent {
-            index,
-            t: t_event,
-            y: y_event,
-        });
-        match self.events.on_event(index, t_event, &y_event) {
-            EventAction::Stop => {
-                self.run.end = OdeEnd::Stopped {
-                    t: t_event,
-                    y: y_event,
-                };
-                ControlFlag::Terminate
-            }
-            EventAction::Restart(y_new) => {
-                for i in 0..self.events.count() {
-                    self.last_g[i] = if i == index {
-                        0.0
-                    } else {
-                        self.events.value(i, t_event, &y_new)
-                    };
-                }
-                ControlFlag::ModifyState(t_event, y_new)
-            }
-        }
-    }
+/// What the output asks of the stepper after an accepted step.
+enum Next<const N: usize> {
+    Continue,
+    Restart(f64, State<N>),
+    Stop,
 }
+
+/// Largest number of step attempts before the run is reported as failed.
+const MAX_STEPS: usize = 50_000_000;
+/// Consecutive rejected steps after which the problem is reported as too stiff.
+const MAX_REJECTS: usize = 100;
+
+/// The step-size controller's constants (those of `differential-equations`' adaptive
+/// explicit Runge–Kutta driver, kept so that the steps are the ones validated before).
+const SAFETY: f64 = 0.9;
+const MIN_SCALE: f64 = 0.2;
+const MAX_SCALE: f64 = 10.0;
 
 /// Integrate `dy/dt = rhs(t, y)` from `(t0, y0)` to `t_end`, sampling every
 /// `settings.sample_dt`, locating the roots of `events` and acting on them.
@@ -393,60 +423,337 @@ where
     E: Events<N>,
 {
     let count = events.count();
-    let mut solout = GridSolout {
+    // Every grid sample is stored: reserve them all, so no sample reallocates.
+    let samples = if t_end > t0 && settings.sample_dt > 0.0 {
+        ((t_end - t0) / settings.sample_dt + 1e-9).floor() as usize + 1
+    } else {
+        1
+    };
+    let mut out = GridOutput {
         t0,
         sample_dt: settings.sample_dt,
         next_sample: 0,
         t_end,
         events,
         last_g: vec![0.0; count],
+        g: vec![0.0; count],
         run: OdeRun {
-            t: Vec::new(),
-            y: Vec::new(),
+            t: Vec::with_capacity(samples),
+            y: Vec::with_capacity(samples),
             events: Vec::new(),
             end: OdeEnd::Completed,
             steps: 0,
+            rhs_evaluations: 0,
         },
     };
     if !y0.iter().all(|v| v.is_finite()) {
-        solout.run.end = OdeEnd::NonFinite { t: t0 };
-        return solout.run;
+        out.run.end = OdeEnd::NonFinite { t: t0 };
+        return out.run;
     }
-    let system = RhsFn(rhs);
-    let mut method = ExplicitRungeKutta::rkv989e()
-        .rtol(settings.rtol)
-        .atol(settings.atol)
-        .max_steps(50_000_000);
-    if settings.max_step.is_finite() {
-        method = method.h_max(settings.max_step);
+    let calls = Cell::new(0usize);
+    let f = |t: f64, y: &State<N>| -> State<N> {
+        calls.set(calls.get() + 1);
+        rhs(t, y)
+    };
+    let end = stepper(&f, t0, y0, t_end, settings, &mut out);
+    let mut run = out.run;
+    if let Some(end) = end {
+        run.end = end;
     }
-    let result = solve_ode(&mut method, &system, t0, t_end, &y0, &mut solout);
-    let mut run = solout.run;
-    if let Err(error) = result {
-        use differential_equations::error::Error;
-        // Where the solver gave up, when it says; else the last good sample.
-        let t = match &error {
-            Error::MaxSteps { t, .. } | Error::StepSize { t, .. } | Error::Stiffness { t, .. } => {
-                *t
-            }
-            _ => run.t.last().copied().unwrap_or(t0),
-        };
-        if !matches!(
-            run.end,
-            OdeEnd::NonFinite { .. } | OdeEnd::Interrupted { .. }
-        ) {
-            run.end = OdeEnd::SolverFailed {
-                t,
-                message: format!("{error}"),
-            };
-        }
-    }
+    run.rhs_evaluations = calls.get();
     // A failure before the first step still leaves the initial state as the first sample.
     if run.t.is_empty() {
         run.t.push(t0);
         run.y.push(y0);
     }
     run
+}
+
+/// The adaptive Verner 9(8) stepper: the step control of `differential-equations`' explicit
+/// Runge–Kutta driver (max-norm error with scale atol + rtol·max(|y|, |y_new|), safety 0.9,
+/// step ratio in [0.2, 10], no growth right after a rejection, the first step from its
+/// initial-step heuristic and every restart from that same step), so the accepted steps are
+/// the ones the validation was measured with. What differs is only how the work is done:
+/// the derivative at a step's end is the interpolant's first extra stage (the crate computes
+/// it a second time), the ten extra stages are computed only for steps that hold a sample
+/// or an event, and the interpolant is built once per step as a polynomial (see [`Dense`]).
+/// Returns the end if the run did not complete normally (else the output's own end stands).
+fn stepper<const N: usize, F, E>(
+    f: &F,
+    t0: f64,
+    y0: State<N>,
+    tf: f64,
+    settings: &OdeSettings,
+    out: &mut GridOutput<'_, N, E>,
+) -> Option<OdeEnd<N>>
+where
+    F: Fn(f64, &State<N>) -> State<N>,
+    E: Events<N>,
+{
+    let tab = tableau();
+    let (rtol, atol) = (settings.rtol, settings.atol);
+    let h_max = if settings.max_step.is_finite() {
+        settings.max_step
+    } else {
+        f64::INFINITY
+    };
+    if !(tf > t0) {
+        out.emit_until(t0, t0, &y0, &Dense::new());
+        return (tf != t0).then(|| OdeEnd::SolverFailed {
+            t: t0,
+            message: format!("the final time {tf} is before the start {t0}"),
+        });
+    }
+    let finish = 10.0 * f64::EPSILON;
+    let mut k = [State::<N>::zeros(); ALL_STAGES];
+    let mut dense = Dense::new();
+
+    // The initial call: the sample at t0 and the signs of g.
+    out.emit_until(t0, t0, &y0, &dense);
+    for i in 0..out.last_g.len() {
+        out.last_g[i] = out.events.value(i, t0, &y0);
+    }
+
+    let h0 = initial_step(f, t0, tf, &y0, rtol, atol, h_max);
+    let mut t = t0;
+    let mut y = y0;
+    let mut dydt = f(t, &y);
+    let mut h = h0;
+    let mut h_prev = 0.0;
+    let mut rejected = false;
+    let mut rejects = 0usize;
+    let mut attempts = 0usize;
+    loop {
+        if t + h > tf {
+            let h_new = tf - t;
+            if h_new.abs() < finish {
+                return None;
+            }
+            h = h_new;
+        }
+        if h.abs() < h_prev * 1e-14 {
+            return Some(OdeEnd::SolverFailed {
+                t,
+                message: format!("step size underflow (h = {h:e} s) at t = {t} s"),
+            });
+        }
+        if attempts >= MAX_STEPS {
+            return Some(OdeEnd::SolverFailed {
+                t,
+                message: format!("more than {MAX_STEPS} steps before t = {t} s"),
+            });
+        }
+        attempts += 1;
+
+        // The 16 stages.
+        k[0] = dydt;
+        for i in 1..STAGES {
+            let mut stage = y;
+            for &(j, a) in &tab.a[i] {
+                stage += k[j] * (a * h);
+            }
+            k[i] = f(t + tab.c[i] * h, &stage);
+        }
+        let mut y_high = y;
+        for &(i, b) in &tab.b {
+            y_high += k[i] * (b * h);
+        }
+        let mut y_low = y;
+        for &(i, b) in &tab.bh {
+            y_low += k[i] * (b * h);
+        }
+        let mut err_norm: f64 = 0.0;
+        for n in 0..N {
+            let scale = atol + rtol * y[n].abs().max(y_high[n].abs());
+            err_norm = err_norm.max(((y_high[n] - y_low[n]) / scale).abs());
+        }
+        // max/min, not clamp: a NaN norm gives the smallest ratio, as in the crate.
+        let mut scale = (SAFETY * err_norm.powf(-1.0 / DEGREE as f64))
+            .max(MIN_SCALE)
+            .min(MAX_SCALE);
+        if !(err_norm <= 1.0) {
+            rejected = true;
+            rejects += 1;
+            if rejects >= MAX_REJECTS {
+                return Some(OdeEnd::SolverFailed {
+                    t,
+                    message: format!("{MAX_REJECTS} rejected steps in a row at t = {t} s"),
+                });
+            }
+            h = (h * scale).min(h_max);
+            continue;
+        }
+        // Accepted.
+        if rejected {
+            rejects = 0;
+            rejected = false;
+            scale = scale.min(1.0);
+        }
+        let (t_prev, y_prev) = (t, y);
+        h_prev = h.abs();
+        let t_curr = t + h;
+        let y_curr = y_high;
+        h = (h * scale).min(h_max);
+
+        if !y_curr.iter().all(|v| v.is_finite()) {
+            // Keep what was valid: samples before the step that went non-finite.
+            return Some(OdeEnd::NonFinite { t: t_curr });
+        }
+        if crate::interrupt::requested() {
+            // Stop before using this step: its samples and events are not located yet,
+            // and everything before it is already on the grid.
+            return Some(OdeEnd::Interrupted { t: t_prev });
+        }
+        out.run.steps += 1;
+
+        // Does this step need its interpolant: a sign change of an event function or a
+        // grid point inside it?
+        let mut crossing = false;
+        for i in 0..out.g.len() {
+            let g_curr = out.events.value(i, t_curr, &y_curr);
+            let g_prev = out.last_g[i];
+            out.g[i] = g_curr;
+            crossing |= g_prev != 0.0 && g_curr != 0.0 && g_prev.signum() != g_curr.signum();
+        }
+        if crossing || out.sample_inside(t_curr) {
+            // The extra stages; the first (c = 1, a = b) is f(t_curr, y_curr) itself.
+            for i in STAGES..ALL_STAGES {
+                let mut stage = y_prev;
+                for &(j, a) in &tab.a[i] {
+                    stage += k[j] * (a * h_prev);
+                }
+                k[i] = f(t_prev + tab.c[i] * h_prev, &stage);
+            }
+            dydt = k[STAGES];
+            dense.build(tab, t_prev, h_prev, &y_prev, &k);
+        } else {
+            dydt = f(t_curr, &y_curr);
+        }
+        t = t_curr;
+        y = y_curr;
+
+        match after_step(out, t_prev, t_curr, &y_curr, &dense, crossing) {
+            Next::Continue => {}
+            Next::Stop => return None,
+            Next::Restart(tm, ym) => {
+                // As the crate's driver: restart from the run's first step h0, with no
+                // memory of rejections. (Restarting from the step the controller proposed
+                // instead was measured on Figure 5a: 1966 steps and 61,623 evaluations
+                // against 1765 and 57,552 — more rejections after each kink.)
+                if (tf - tm).abs() <= finish {
+                    return None;
+                }
+                t = tm;
+                y = ym;
+                dydt = f(t, &y);
+                h = h0;
+                rejected = false;
+                rejects = 0;
+                continue;
+            }
+        }
+        if (tf - t).abs() <= finish {
+            return None;
+        }
+    }
+}
+
+/// Samples and events of one accepted step from `t_prev` to `t_curr`.
+fn after_step<const N: usize, E: Events<N>>(
+    out: &mut GridOutput<'_, N, E>,
+    t_prev: f64,
+    t_curr: f64,
+    y_curr: &State<N>,
+    dense: &Dense<N>,
+    crossing: bool,
+) -> Next<N> {
+    // The earliest sign change of any event function in this step.
+    let mut first: Option<(usize, f64)> = None;
+    if crossing {
+        for i in 0..out.g.len() {
+            let (g_prev, g_curr) = (out.last_g[i], out.g[i]);
+            if g_prev != 0.0 && g_curr != 0.0 && g_prev.signum() != g_curr.signum() {
+                let root = out.locate(i, t_prev, t_curr, g_prev, g_curr, dense);
+                if first.is_none_or(|(_, t)| root < t) {
+                    first = Some((i, root));
+                }
+            }
+        }
+    }
+    let Some((index, t_event)) = first else {
+        out.emit_until(t_curr, t_curr, y_curr, dense);
+        std::mem::swap(&mut out.last_g, &mut out.g);
+        return Next::Continue;
+    };
+    let y_event = dense.at(t_event);
+    out.emit_until(t_event, t_event, &y_event, dense);
+    out.run.events.push(LocatedEvent {
+        index,
+        t: t_event,
+        y: y_event,
+    });
+    match out.events.on_event(index, t_event, &y_event) {
+        EventAction::Stop => {
+            out.run.end = OdeEnd::Stopped {
+                t: t_event,
+                y: y_event,
+            };
+            Next::Stop
+        }
+        EventAction::Restart(y_new) => {
+            for i in 0..out.last_g.len() {
+                out.last_g[i] = if i == index {
+                    0.0
+                } else {
+                    out.events.value(i, t_event, &y_new)
+                };
+            }
+            Next::Restart(t_event, y_new)
+        }
+    }
+}
+
+/// The first step, s: the heuristic of `differential-equations` (Hairer–Wanner's, with the
+/// 2-norm scaled by atol + rtol|y₀|), two evaluations of `f`.
+fn initial_step<const N: usize, F>(
+    f: &F,
+    t0: f64,
+    tf: f64,
+    y0: &State<N>,
+    rtol: f64,
+    atol: f64,
+    h_max: f64,
+) -> f64
+where
+    F: Fn(f64, &State<N>) -> State<N>,
+{
+    let f0 = f(t0, y0);
+    let scale = y0.map(|v| atol + rtol * v.abs());
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for n in 0..N {
+        dnf += (f0[n] / scale[n]).powi(2);
+        dny += (y0[n] / scale[n]).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1 = y0 + f0 * h;
+    let f1 = f(t0 + h, &y1);
+    let mut der2 = 0.0;
+    for n in 0..N {
+        der2 += ((f1[n] - f0[n]) / scale[n]).powi(2);
+    }
+    der2 = der2.sqrt() / h.abs();
+    let der12 = dnf.sqrt().max(der2);
+    let h1 = if der12 <= 1e-15 {
+        h.abs() * 1e-3
+    } else {
+        (0.01 / der12).powf(1.0 / DEGREE as f64)
+    };
+    (h.abs() * 100.0).min(h1).min(h_max).min(tf - t0)
 }
 
 #[cfg(test)]

@@ -280,6 +280,7 @@ pub fn solve(
             events: Vec::new(),
             end: OdeEnd::Stopped { t: 0.0, y: y0 },
             steps: 0,
+            rhs_evaluations: 0,
         }
     } else {
         let p = *params;
