@@ -480,8 +480,8 @@ def write_report(args, webdyn, ode_rows, eng_rows):
         "runs; the ratios, measured in the same run, are the figures to read.",
         "",
         "Errors are the largest position error over the whole run on the 1 ms sample grid "
-        "against the webdyn ODE at rtol = 1e-13, atol = 1e-15 (the reference CSVs the "
-        "webdyn binaries wrote). webdyn times are medians of repeated in-process runs "
+        "against the webdyn ODE at rtol = 1e-13, atol = 1e-15 (the reference CSVs "
+        "benches/peers.rs wrote with webdyn's CSV writer). webdyn times are medians of repeated in-process runs "
         "(benches/peers.rs: the model's `solve` or the engine's `run`, sampling every 1 ms "
         "included); scipy times are medians of 3 runs of `solve_ivp` (Radau and LSODA: one "
         "run) with `t_eval` on the same 1 ms grid; MuJoCo times are medians of 3 runs of "
@@ -515,7 +515,10 @@ def write_report(args, webdyn, ode_rows, eng_rows):
         f"with an armature of {ARM_ARMATURE:g} kg m², spun to ω and left free (the leg's "
         "pull changes ω by about 1e-12 relative over 20 s; a mocap pivot would be teleported "
         "each step with zero velocity in the dynamics), the leg a ball joint, the body a "
-        f"point mass ℓ below it (inertia {POINT_INERTIA_RATIO:g} mℓ², as in webdyn's engine); "
+        f"point mass ℓ below it (m = {WHIRL_MASS:g} kg, inertia {POINT_INERTIA_RATIO:g} mℓ²: the "
+        "whirl does not depend on the mass, MuJoCo refuses inertias below 1e-15 kg m², and "
+        "at webdyn's engine's 1e-8 mℓ² the physical-pendulum correction alone gave RK4 a "
+        "2e-8 m floor); "
         "no contacts or constraints. The three-string web: the spider on two slide joints "
         "(x, y), each strand a spatial tendon from its anchor site to the spider with a "
         "dead-band spring, `springlength=\"0 ℓ₀\"`: no force while slack (length ≤ ℓ₀), "
