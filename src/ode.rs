@@ -497,7 +497,7 @@ where
     } else {
         f64::INFINITY
     };
-    if !(tf > t0) {
+    if tf <= t0 || tf.is_nan() || t0.is_nan() {
         out.emit_until(t0, t0, &y0, &Dense::new());
         return (tf != t0).then(|| OdeEnd::SolverFailed {
             t: t0,
@@ -571,7 +571,7 @@ where
         let mut scale = (SAFETY * err_norm.powf(-1.0 / DEGREE as f64))
             .max(MIN_SCALE)
             .min(MAX_SCALE);
-        if !(err_norm <= 1.0) {
+        if err_norm.is_nan() || err_norm > 1.0 {
             rejected = true;
             rejects += 1;
             if rejects >= MAX_REJECTS {
