@@ -1,10 +1,14 @@
-//! Ctrl-C (SIGINT) as a request to stop, not a kill: a process-wide flag set by a signal
-//! handler, polled by the ODE driver after every accepted step ([`crate::ode`]). A run
+//! Ctrl-C (SIGINT) and SIGTERM (how batch schedulers and `kill` stop a job) as a request
+//! to stop, not a kill: a process-wide flag set by a signal handler, polled by the ODE driver after every accepted step ([`crate::ode`]). A run
 //! that sees it ends like a failed one — the samples so far are kept, the recordings and
 //! CSV are written and finalized, and the command exits with code 1.
 //!
-//! A second Ctrl-C while the first is still being honoured terminates the process at
-//! once (the default behaviour), for the case where writing itself hangs.
+//! A signal that arrives while the outputs are being written lets them finish and still
+//! makes the command exit 1 ([`crate::cli::run`] checks [`requested`] at the end), so an
+//! interrupted command never reports success.
+//!
+//! A second SIGINT or SIGTERM while the first is still being honoured terminates the
+//! process at once (the default behaviour), for the case where writing itself hangs.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
@@ -14,20 +18,24 @@ fn flag() -> &'static Arc<AtomicBool> {
     FLAG.get_or_init(|| Arc::new(AtomicBool::new(false)))
 }
 
-/// Install the SIGINT handler (idempotent). Until it is installed, Ctrl-C kills the
-/// process as usual.
+/// Install the SIGINT and SIGTERM handlers (idempotent). Until they are installed, either
+/// signal kills the process as usual.
 pub fn install() {
     static INSTALLED: OnceLock<()> = OnceLock::new();
     INSTALLED.get_or_init(|| {
-        use signal_hook::consts::SIGINT;
+        use signal_hook::consts::{SIGINT, SIGTERM};
         // Order matters: the conditional shutdown sees the flag as it was before this
-        // signal, so only a second SIGINT (flag already set) terminates.
-        let _ = signal_hook::flag::register_conditional_shutdown(SIGINT, 130, Arc::clone(flag()));
-        let _ = signal_hook::flag::register(SIGINT, Arc::clone(flag()));
+        // signal, so only a second signal (flag already set) terminates; 128 + the
+        // signal's number is the shell's convention for "killed by it".
+        for (signal, code) in [(SIGINT, 130), (SIGTERM, 143)] {
+            let _ =
+                signal_hook::flag::register_conditional_shutdown(signal, code, Arc::clone(flag()));
+            let _ = signal_hook::flag::register(signal, Arc::clone(flag()));
+        }
     });
 }
 
-/// True once a SIGINT has arrived (or [`request`] was called).
+/// True once a SIGINT or SIGTERM has arrived (or [`request`] was called).
 pub fn requested() -> bool {
     flag().load(Ordering::Relaxed)
 }

@@ -428,8 +428,48 @@ fn parse(file: &Path, text: &str) -> Result<RawScene, SceneError> {
     toml::from_str::<RawScene>(text).map_err(|e| SceneError {
         origin: file.display().to_string(),
         key: String::new(),
-        message: e.to_string().trim_end().replace('\n', "\n  "),
+        // The parser echoes the offending line: cap each line so a 2 MB key does not
+        // become megabytes of stderr.
+        message: e
+            .to_string()
+            .trim_end()
+            .lines()
+            .map(|line| crate::cli::cap_echo(line, crate::cli::ECHO_LIMIT))
+            .collect::<Vec<_>>()
+            .join("\n  "),
     })
+}
+
+/// Largest scene file read, bytes. The biggest scene in the repository is a few hundred
+/// bytes; 1 MiB leaves room for generated scenes and keeps `--scene /dev/zero` from
+/// reading without end.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
+/// Read a scene file of at most [`MAX_SCENE_BYTES`].
+fn read_limited(path: &Path) -> Result<String, SceneError> {
+    use std::io::Read;
+    let error = |message: String| SceneError {
+        origin: path.display().to_string(),
+        key: String::new(),
+        message,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| error(format!("cannot read the scene file: {e}")))?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(error(format!(
+            "larger than the {MAX_SCENE_BYTES}-byte (1 MiB) limit for a scene file"
+        )));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| error(format!("cannot read the scene file: not UTF-8 text ({e})")))
+}
+
+/// Whether a scene's `name` is a plain file name: not empty, no path separator or NUL,
+/// not `.` or `..` (so `recordings/<command>-<name>` stays in `recordings/`).
+fn is_plain_name(name: &str) -> bool {
+    !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
 }
 
 /// Read and parse a scene file, refusing a scene written for another command.
@@ -437,13 +477,22 @@ fn read(file: Option<&Path>, motion: Motion) -> Result<RawScene, SceneError> {
     let Some(path) = file else {
         return Ok(RawScene::default());
     };
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-        origin: path.display().to_string(),
-        key: String::new(),
-        message: format!("cannot read the scene file: {e}"),
-    })?;
+    let text = read_limited(path)?;
     let raw = parse(path, &text)?;
     let origin = path.display().to_string();
+    if let Some(name) = &raw.name
+        && !is_plain_name(name)
+    {
+        return Err(SceneError {
+            origin,
+            key: "name".into(),
+            message: format!(
+                "\"{}\": expected a plain file name (no /, \\, NUL, \".\" or \"..\"): it names \
+                 the files in recordings/ and must not leave that folder",
+                crate::cli::cap_echo(name, crate::cli::ECHO_LIMIT)
+            ),
+        });
+    }
     if let Some(m) = &raw.motion
         && m != motion.name()
     {

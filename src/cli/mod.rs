@@ -85,10 +85,14 @@ impl CommonArgs {
     }
 
     /// Where the CSV of `solver`'s trajectory goes: FILE itself with one solver, or
-    /// `<stem>-<solver>.csv` beside FILE with `--solver both`.
+    /// `<stem>-<solver>.csv` beside FILE with `--solver both` (FILE itself when it is a
+    /// device or FIFO).
     pub fn csv_path(&self, solver: Solver) -> Option<PathBuf> {
         let path = self.csv.as_ref()?;
-        if self.solver != SolverChoice::Both {
+        // A device or FIFO (`--csv /dev/stdout`) gets both CSVs one after the other: a
+        // name beside it would be a new file in /dev.
+        let special = record::resolve_target(path).is_ok_and(|p| record::is_special_file(&p));
+        if self.solver != SolverChoice::Both || special {
             return Some(path.clone());
         }
         let stem = path
@@ -102,9 +106,25 @@ impl CommonArgs {
     /// solver and the default recording paths of `view`'s run), and from here on let Ctrl-C
     /// stop the run cleanly ([`crate::interrupt`]).
     pub fn check_outputs<S: Sample>(&self, view: &dyn View<S>) -> Result<(), CliError> {
+        let mut outputs: Vec<(&str, PathBuf)> = Vec::new();
+        // Checked as given: the per-solver names derived from it drop a trailing `/`.
+        if let Some(csv) = &self.csv
+            && csv
+                .as_os_str()
+                .to_string_lossy()
+                .ends_with(['/', std::path::MAIN_SEPARATOR])
+        {
+            return Err(CliError::BadInput(format!(
+                "--csv {}: ends with a path separator; give a file name",
+                csv.display()
+            )));
+        }
         for solver in [Solver::Ode, Solver::Engine] {
             if let Some(path) = self.csv_path(solver) {
                 check_output("--csv", &path)?;
+                if !outputs.iter().any(|(_, p)| *p == path) {
+                    outputs.push(("--csv", path));
+                }
             }
         }
         if let Some(hz) = self.log_hz
@@ -121,6 +141,9 @@ impl CommonArgs {
         if let Some(path) = &options.mcap {
             check_output("--mcap", path)?;
         }
+        outputs.extend(options.rrd.iter().map(|p| ("--rrd", p.clone())));
+        outputs.extend(options.mcap.iter().map(|p| ("--mcap", p.clone())));
+        check_distinct(&outputs)?;
         if let rerun::Live::Connect(url) = &options.live
             && url.parse::<::rerun::external::re_uri::ProxyUri>().is_err()
         {
@@ -188,7 +211,10 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
         return Err(CliError::BadInput(format!("--solver engine: {why}")));
     }
     args.check_outputs(scene)?;
-    let runs = motion::run(scene, args.solver);
+    let mut runs = motion::run(scene, args.solver);
+    for outcome in runs.ode.iter_mut().chain(runs.engine.iter_mut()) {
+        stop_at_non_finite(&mut outcome.trajectory);
+    }
     say(&scene.model_summary());
     if let Some(o) = &runs.ode {
         say("[ode]\n");
@@ -208,19 +234,112 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
     if let (Some(o), Some(e)) = (&runs.ode, &runs.engine) {
         say(&agreement_summary(scene, o, e));
     }
-    for outcome in runs.outcomes() {
-        write_csv(args, &outcome.trajectory)?;
-    }
-    write_recordings(
+    // Every output is attempted even when one fails (a full disk for the CSV must not
+    // cost the recordings); the first failure is reported.
+    let mut written: Vec<Result<(), CliError>> = runs
+        .outcomes()
+        .map(|outcome| write_csv(args, &outcome.trajectory))
+        .collect();
+    written.push(write_recordings(
         args,
         scene,
         runs.ode.as_ref().map(|o| &o.trajectory),
         runs.engine.as_ref().map(|e| &e.trajectory),
-    )?;
+    ));
+    written.into_iter().collect::<Result<Vec<()>, _>>()?;
     for outcome in runs.outcomes() {
         failure(&outcome.trajectory)?;
     }
+    // A signal that came after the solvers had finished (while the outputs were being
+    // written) still makes the command fail: it did not run to the end it was asked to.
+    if crate::interrupt::requested() {
+        return Err(CliError::RunFailed(
+            "interrupted while the outputs were being written; they were finished first".into(),
+        ));
+    }
     Ok(())
+}
+
+/// Refuse two outputs that name the same file (after following symlinks): the second
+/// would overwrite the first at the end of the run. Special files (`/dev/null`) may be
+/// shared.
+fn check_distinct(outputs: &[(&str, PathBuf)]) -> Result<(), CliError> {
+    let resolved: Vec<PathBuf> = outputs
+        .iter()
+        .map(|(_, p)| {
+            let r = record::resolve_target(p).unwrap_or_else(|_| p.clone());
+            std::path::absolute(&r).unwrap_or(r)
+        })
+        .collect();
+    for i in 0..outputs.len() {
+        for j in i + 1..outputs.len() {
+            if resolved[i] == resolved[j] && !record::is_special_file(&resolved[i]) {
+                return Err(CliError::BadInput(format!(
+                    "{} {} and {} {}: the same file; give each output its own path",
+                    outputs[i].0,
+                    outputs[i].1.display(),
+                    outputs[j].0,
+                    outputs[j].1.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// End `trajectory` at its first sample with a non-finite value (an overflow the solver
+/// did not catch): that sample and the ones after it are dropped and the run is marked
+/// failed, so no NaN or infinity reaches a CSV or a summary and the command exits 1.
+pub fn stop_at_non_finite<S: Sample>(trajectory: &mut Trajectory<S>) {
+    let Some(k) = trajectory
+        .samples
+        .iter()
+        .position(|s| s.row().iter().any(|v| !v.is_finite()))
+    else {
+        return;
+    };
+    let row = trajectory.samples[k].row();
+    let column = row
+        .iter()
+        .position(|v| !v.is_finite())
+        .map_or("?", |c| S::COLUMNS[c]);
+    let t = trajectory.samples[k].time();
+    trajectory.samples.truncate(k);
+    trajectory.end = crate::trajectory::RunEnd::Failed {
+        t: if t.is_finite() { t } else { 0.0 },
+        reason: format!("{column} became non-finite"),
+    };
+}
+
+/// `text` cut to at most `max` characters with an ellipsis, for echoing user input in a
+/// message (a 2 MB flag value must not become 2 MB of stderr).
+pub fn cap_echo(text: &str, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        Some((cut, _)) => format!("{}… ({} bytes)", &text[..cut], text.len()),
+        None => text.to_string(),
+    }
+}
+
+/// Most characters of user input echoed in a message.
+pub const ECHO_LIMIT: usize = 200;
+
+/// Parse the command line as clap does, but with every line of an error message capped at
+/// [`ECHO_LIMIT`] characters (clap echoes a rejected value whole). Help and version are
+/// printed as clap prints them; an error exits with code 2.
+pub fn parse_args<T: clap::Parser>() -> T {
+    match T::try_parse() {
+        Ok(args) => args,
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            let text = e.render().to_string();
+            let capped: Vec<String> = text
+                .lines()
+                .map(|line| cap_echo(line, ECHO_LIMIT))
+                .collect();
+            eprintln!("{}", capped.join("\n"));
+            std::process::exit(2)
+        }
+    }
 }
 
 /// Turn a command's result into its message on stderr and its exit code.
@@ -364,7 +483,8 @@ pub fn parse_list(text: &str, count: usize, names: &str) -> Result<NumberList, F
     let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
     let values = values.map_err(|_| {
         FlagError(format!(
-            "expected {count} comma-separated numbers {names}, got \"{text}\""
+            "expected {count} comma-separated numbers {names}, got \"{}\"",
+            cap_echo(text, ECHO_LIMIT)
         ))
     })?;
     if values.len() != count {
@@ -375,7 +495,8 @@ pub fn parse_list(text: &str, count: usize, names: &str) -> Result<NumberList, F
     }
     if values.iter().any(|v| !v.is_finite()) {
         return Err(FlagError(format!(
-            "expected finite numbers {names}, got \"{text}\""
+            "expected finite numbers {names}, got \"{}\"",
+            cap_echo(text, ECHO_LIMIT)
         )));
     }
     Ok(NumberList(values))

@@ -109,7 +109,17 @@ pub fn run<E: EngineScene>(
             }
             scene.after_step(t);
         }
-        samples.push(scene.sample(k as f64 * sample_dt));
+        // Every value of the sample, not only the position: a velocity or a tension can
+        // overflow while the position is still finite (natural_length = 1e308).
+        let sample = scene.sample(k as f64 * sample_dt);
+        if let Some(c) = sample.row().iter().position(|v| !v.is_finite()) {
+            end = RunEnd::Failed {
+                t: k as f64 * sample_dt,
+                reason: format!("the sample's {} became non-finite", E::Sample::COLUMNS[c]),
+            };
+            break 'run;
+        }
+        samples.push(sample);
     }
     let finish = scene.finish(&end);
     if let (RunEnd::Completed, Some(other)) = (&end, finish.end) {

@@ -1,0 +1,498 @@
+//! Reliability (issue 13, docs/reliability.md): SIGTERM stops a run like Ctrl-C, stale
+//! temporary files of dead runs are removed, special files are written to and symlinks
+//! followed, paths are checked before the run with nothing created on exit 2, a scene
+//! name cannot leave recordings/, a non-finite sample fails the run, scene files are read
+//! with a size limit and echoed input is capped.
+
+use std::io::{BufRead, BufReader, Read};
+use std::os::unix::fs::FileTypeExt;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin(name: &str) -> Command {
+    let mut command = Command::new(match name {
+        "shake" => env!("CARGO_BIN_EXE_shake"),
+        "whirl" => env!("CARGO_BIN_EXE_whirl"),
+        "web3d" => env!("CARGO_BIN_EXE_web3d"),
+        _ => env!("CARGO_BIN_EXE_vibrate"),
+    });
+    command.stdout(Stdio::null());
+    command
+}
+
+fn run_in(dir: &Path, name: &str, args: &[&str]) -> Output {
+    bin(name)
+        .args(args)
+        .current_dir(dir)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap()
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// Parse a CSV written by the commands: its header, and every value of every row, which
+/// must be finite.
+fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    for row in &rows {
+        assert_eq!(row.len(), header.len(), "{}", path.display());
+        assert!(
+            row.iter().all(|v| v.is_finite()),
+            "{}: {row:?}",
+            path.display()
+        );
+    }
+    (header, rows)
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// A batch scheduler stops a job with SIGTERM: the run must end as a Ctrl-C does, with
+/// every output finalized, no temporary file left, and exit code 1. The run is long
+/// (10⁵ s of whirl) and the signal comes after 1.5 s, in the middle of the integration.
+#[test]
+fn sigterm_halfway_leaves_finalized_files_and_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let t_end = 100_000.0;
+    let child = bin("whirl")
+        .args([
+            "--t-end",
+            &t_end.to_string(),
+            "--sample-dt",
+            "0.5",
+            "--log-hz",
+            "2",
+            "--csv",
+            "t.csv",
+            "--rrd",
+            "t.rrd",
+            "--mcap",
+            "t.mcap",
+        ])
+        .current_dir(dir.path())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let sent = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    assert_eq!(
+        files_in(dir.path()),
+        ["t-engine.csv", "t-ode.csv", "t.mcap", "t.rrd"],
+        "finalized files only, no .partial-PID"
+    );
+    for csv in ["t-ode.csv", "t-engine.csv"] {
+        let (header, rows) = csv_rows(&dir.path().join(csv));
+        assert_eq!(header[0], "t");
+        let last = rows.last().unwrap()[0];
+        assert!(last < t_end, "{csv} stopped at {last} s of {t_end}");
+    }
+    let bytes = std::fs::read(dir.path().join("t.mcap")).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let end = summary.stats.unwrap().message_end_time as f64 * 1e-9;
+    assert!(end > 0.0 && end < t_end, "stopped at {end} s of {t_end}");
+    let file = BufReader::new(std::fs::File::open(dir.path().join("t.rrd")).unwrap());
+    let messages = rerun::external::re_log_encoding::DecoderApp::decode_eager(file)
+        .unwrap()
+        .collect::<Result<Vec<_>, _>>()
+        .unwrap();
+    assert!(messages.len() > 10);
+}
+
+/// A signal that arrives once the solvers are done, while the outputs are being written,
+/// lets the writing finish and still makes the command exit 1 (the README's contract).
+/// The CSV is written first, so the signal is sent when its "wrote" line appears; if the
+/// process has already finished by then the trial proves nothing and is repeated.
+#[test]
+fn sigterm_while_writing_still_exits_1() {
+    for _ in 0..5 {
+        let dir = tempfile::tempdir().unwrap();
+        let mut child = bin("whirl")
+            .args([
+                "--t-end", "20", "--solver", "ode", "--log-hz", "1000", "--csv", "w.csv", "--rrd",
+                "w.rrd", "--mcap", "w.mcap",
+            ])
+            .current_dir(dir.path())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let mut line = String::new();
+        while stdout.read_line(&mut line).unwrap() > 0 && !line.contains("wrote") {
+            line.clear();
+        }
+        assert!(line.contains("wrote"), "no CSV written");
+        let alive = child.try_wait().unwrap().is_none();
+        if alive {
+            Command::new("kill")
+                .args(["-TERM", &child.id().to_string()])
+                .status()
+                .unwrap();
+        }
+        let mut rest = String::new();
+        stdout.read_to_string(&mut rest).unwrap();
+        let output = child.wait_with_output().unwrap();
+        if !alive {
+            // Too late: the process had already exited; try again.
+            continue;
+        }
+        assert!(rest.contains("w.mcap") || output.status.code() == Some(1));
+        assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+        assert!(stderr(&output).contains("interrupted"));
+        assert_eq!(
+            files_in(dir.path()),
+            ["w.csv", "w.mcap", "w.rrd"],
+            "every output finished"
+        );
+        return;
+    }
+    panic!("the writing was never caught in five trials");
+}
+
+/// A temporary file `.NAME.partial-PID` of a process that no longer exists (a run killed
+/// by SIGKILL) is removed by the next run that writes NAME; one of a live process is not.
+#[test]
+fn stale_partial_files_of_dead_runs_are_removed() {
+    let dir = tempfile::tempdir().unwrap();
+    // Above the largest PID Linux hands out (2²², /proc/sys/kernel/pid_max's ceiling).
+    let stale = dir.path().join(".s.csv.partial-4194305");
+    let live = dir
+        .path()
+        .join(format!(".s.csv.partial-{}", std::process::id()));
+    std::fs::write(&stale, "half").unwrap();
+    std::fs::write(&live, "half").unwrap();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.1",
+            "--solver",
+            "ode",
+            "--no-record",
+            "--csv",
+            "s.csv",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    assert!(!stale.exists(), "the dead run's temporary file is removed");
+    assert!(live.exists(), "a live process's temporary file is kept");
+    csv_rows(&dir.path().join("s.csv"));
+}
+
+/// Device files are written to, not replaced by regular files (as root, a rename over
+/// /dev/null would do that); /dev/null may be named by several outputs.
+#[test]
+fn device_targets_are_written_to_not_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.2",
+            "--csv",
+            "/dev/null",
+            "--rrd",
+            "/dev/null",
+            "--mcap",
+            "/dev/null",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let meta = std::fs::metadata("/dev/null").unwrap();
+    assert!(
+        meta.file_type().is_char_device(),
+        "/dev/null is still a device"
+    );
+    assert!(
+        files_in(dir.path()).is_empty(),
+        "{:?}",
+        files_in(dir.path())
+    );
+}
+
+/// A CSV that cannot be written (/dev/full: every write fails with "No space left on
+/// device") fails the run with exit 1, and the recordings are still written.
+#[test]
+fn a_failed_csv_does_not_cost_the_recordings() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.2",
+            "--solver",
+            "ode",
+            "--csv",
+            "/dev/full",
+            "--rrd",
+            "f.rrd",
+            "--mcap",
+            "f.mcap",
+        ],
+    );
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("/dev/full"), "{stderr}");
+    assert_eq!(files_in(dir.path()), ["f.mcap", "f.rrd"]);
+    assert!(
+        std::fs::metadata("/dev/full")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+}
+
+/// A FIFO target is written to (a reader gets the CSV), not replaced.
+#[test]
+fn fifo_targets_are_written_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.csv");
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.1",
+            "--solver",
+            "ode",
+            "--no-record",
+            "--csv",
+            "pipe.csv",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = reader.join().unwrap();
+    assert!(text.starts_with("t,"), "{text}");
+    assert_eq!(
+        text.lines().count(),
+        102,
+        "header + 101 samples, t = 0 … 0.1"
+    );
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+}
+
+/// A symlink target is followed: the file it points to gets the content (atomically,
+/// beside it), and the link stays a link.
+#[test]
+fn symlink_targets_are_followed() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("data");
+    std::fs::create_dir(&real).unwrap();
+    std::fs::write(real.join("real.csv"), "old").unwrap();
+    std::os::unix::fs::symlink("data/real.csv", dir.path().join("link.csv")).unwrap();
+    std::os::unix::fs::symlink("data/real.mcap", dir.path().join("link.mcap")).unwrap();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.1",
+            "--solver",
+            "ode",
+            "--csv",
+            "link.csv",
+            "--mcap",
+            "link.mcap",
+            "--rrd",
+            "data/r.rrd",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    for link in ["link.csv", "link.mcap"] {
+        let meta = std::fs::symlink_metadata(dir.path().join(link)).unwrap();
+        assert!(meta.file_type().is_symlink(), "{link} is still a link");
+    }
+    let (_, rows) = csv_rows(&real.join("real.csv"));
+    assert_eq!(rows.len(), 101);
+    let bytes = std::fs::read(real.join("real.mcap")).unwrap();
+    assert!(mcap::Summary::read(&bytes).unwrap().is_some());
+    assert_eq!(files_in(&real), ["r.rrd", "real.csv", "real.mcap"]);
+}
+
+/// A scene's name cannot take its recordings out of recordings/: refused, naming the key,
+/// and nothing is created (not even recordings/).
+#[test]
+fn scene_name_with_path_separators_is_refused() {
+    for name in ["../../../outside", "a/b", "..", "", "a\\\\b"] {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("s.toml"),
+            format!("name = \"{name}\"\n[run]\nt_end = 0.1\n"),
+        )
+        .unwrap();
+        let output = run_in(dir.path(), "whirl", &["--scene", "s.toml"]);
+        let stderr = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{name}: {stderr}");
+        assert!(
+            stderr.contains("s.toml") && stderr.contains("name"),
+            "{stderr}"
+        );
+        assert_eq!(files_in(dir.path()), ["s.toml"], "{name}: nothing created");
+    }
+}
+
+/// Exit 2 creates nothing: a path refused by the pre-check leaves no recordings/ folder,
+/// no CSV folder, no probe file.
+#[test]
+fn refused_paths_create_nothing() {
+    let cases: [&[&str]; 5] = [
+        // Trailing separator: a folder name where a file is expected.
+        &["--csv", "sub/"],
+        &["--csv", "missing/sub/"],
+        // The same file for two outputs would lose the first.
+        &["--rrd", "x/p", "--mcap", "x/p"],
+        &["--csv", "x/p.csv", "--solver", "ode", "--mcap", "x/p.csv"],
+        // A bad value refused after the default recording paths were checked.
+        &["--log-hz", "-1", "--csv", "y/a.csv"],
+    ];
+    for args in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let mut all = vec!["--t-end", "0.1"];
+        all.extend_from_slice(args);
+        let output = run_in(dir.path(), "whirl", &all);
+        assert_eq!(
+            output.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            stderr(&output)
+        );
+        assert!(
+            files_in(dir.path()).is_empty(),
+            "{args:?} created {:?}",
+            files_in(dir.path())
+        );
+    }
+    // A missing folder is fine: the run creates it.
+    let dir = tempfile::tempdir().unwrap();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.1",
+            "--solver",
+            "ode",
+            "--no-record",
+            "--csv",
+            "new/deeper/a.csv",
+        ],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    csv_rows(&dir.path().join("new/deeper/a.csv"));
+}
+
+/// A web whose rest length overflows the forces (ℓ₀ = 1e308 m, the issue's case) gives
+/// non-finite velocities: the run fails with exit 1 naming the column, and the CSVs
+/// written hold only the finite samples before it (before this fix: exit 0 with NaN
+/// velocities in the engine CSV and a summary reporting zero error).
+#[test]
+fn non_finite_samples_fail_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.toml"),
+        "[run]\nt_end = 0.2\n[vibrate]\nnatural_length = 1e308\n",
+    )
+    .unwrap();
+    let output = run_in(
+        dir.path(),
+        "vibrate",
+        &["--scene", "s.toml", "--no-record", "--csv", "n.csv"],
+    );
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("non-finite"), "{stderr}");
+    assert_eq!(
+        files_in(dir.path()),
+        ["n-engine.csv", "n-ode.csv", "s.toml"]
+    );
+    for name in ["n-engine.csv", "n-ode.csv"] {
+        csv_rows(&dir.path().join(name));
+    }
+}
+
+/// A scene file is read with a size limit: /dev/zero is refused at once (it used to be
+/// read until memory ran out), naming the file and the limit.
+#[test]
+fn scene_files_are_read_with_a_size_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let started = Instant::now();
+    let output = run_in(dir.path(), "whirl", &["--scene", "/dev/zero"]);
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("/dev/zero") && stderr.contains("1 MiB"),
+        "{stderr}"
+    );
+    assert!(started.elapsed() < Duration::from_secs(10));
+    assert!(files_in(dir.path()).is_empty());
+}
+
+/// Echoed input is capped: a scene with a 500 kB bare key and a 100 kB flag value give a
+/// message of a few hundred bytes each, not the input back.
+#[test]
+fn echoed_input_is_capped() {
+    let dir = tempfile::tempdir().unwrap();
+    let key = "k".repeat(500_000);
+    std::fs::write(dir.path().join("s.toml"), format!("{key}\n")).unwrap();
+    let output = run_in(dir.path(), "whirl", &["--scene", "s.toml"]);
+    let stderr1 = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{stderr1}");
+    assert!(stderr1.len() < 4000, "{} bytes of stderr", stderr1.len());
+    assert!(
+        stderr1.contains("s.toml") && stderr1.contains('…'),
+        "{stderr1}"
+    );
+
+    // Under the kernel's 128 KiB limit for one argument.
+    let ic = "1,".repeat(50_000);
+    let output = run_in(dir.path(), "whirl", &["--no-record", "--ic", &ic]);
+    let stderr2 = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{stderr2}");
+    assert!(stderr2.len() < 4000, "{} bytes of stderr", stderr2.len());
+    assert_eq!(files_in(dir.path()), ["s.toml"]);
+}
