@@ -277,10 +277,17 @@ pub fn angles_from_relative(
     let theta = horizontal.atan2(-r.z);
     let azimuth = r.y.atan2(r.x);
     let zeta = wrap_angle(azimuth - params.omega * t);
-    // θ̇ and the azimuth rate from the velocity's components along e_θ and e_φ.
-    let (s, c) = azimuth.sin_cos();
-    let e_theta = Vector3::new(theta.cos() * c, theta.cos() * s, theta.sin());
+    // θ̇ and the azimuth rate from the velocity's components along e_θ and e_φ. The sines
+    // and cosines of θ and the azimuth are read off r rather than recomputed (per sample
+    // this conversion cost more than the integration: docs/benchmarks.md).
     let length = r.norm();
+    let (s, c) = if horizontal > 0.0 {
+        (r.y / horizontal, r.x / horizontal)
+    } else {
+        azimuth.sin_cos()
+    };
+    let (sin_theta, cos_theta) = (horizontal / length, -r.z / length);
+    let e_theta = Vector3::new(cos_theta * c, cos_theta * s, sin_theta);
     let theta_dot = v.dot(&e_theta) / length;
     let azimuth_dot = if horizontal > 0.0 {
         (r.x * v.y - r.y * v.x) / (horizontal * horizontal)
