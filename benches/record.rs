@@ -1,6 +1,10 @@
 //! What recording costs: each default run (shake, whirl, vibrate) solved alone, solved and
 //! written to MCAP, to .rrd, and to both (what a plain command does), at the default
 //! `--log-hz`. Prints the files' sizes first. `cargo bench --bench record`.
+//!
+//! `whirl-command` is the default `whirl` command's work beside its recording: the ODE
+//! and the engine (rapier) runs of the 20 s scene, then both drawn into both files, the
+//! engine solid and the ODE as its ghost — the share the recording takes of a plain run.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -9,6 +13,7 @@ use common::*;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
 use std::time::Duration;
+use webdyn::engine::{self, EngineSettings, defaults};
 use webdyn::record::rerun::{self as rrd, Live};
 use webdyn::record::{self, DEFAULT_LOG_HZ, RecordOptions, RecordedRun, mcap};
 use webdyn::trajectory::{Sample, Trajectory};
@@ -79,7 +84,74 @@ fn bench_motion<S: Sample>(
     group.finish();
 }
 
+/// The default whirl command's two runs, with and without recording them.
+fn bench_whirl_command(c: &mut Criterion) {
+    let scene = whirl_scene(20.0);
+    let solve = || {
+        let ode = whirl_run(&scene, scene.run.rtol);
+        let engine = engine::whirl::run(
+            &scene.params,
+            &scene.initial,
+            scene.run.t_end,
+            scene.run.sample_dt,
+            &EngineSettings::new(scene.run.engine_dt.unwrap_or(defaults::WHIRL_DT)),
+        );
+        (ode, engine.trajectory)
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let (ode, engine) = solve();
+    let run = RecordedRun {
+        view: &scene,
+        ode: &ode,
+        engine: Some(&engine),
+    };
+    both(&run, dir.path());
+    let size = |f: &str| std::fs::metadata(dir.path().join(f)).unwrap().len();
+    eprintln!(
+        "whirl-command: .rrd {} bytes, .mcap {} bytes",
+        size("run.rrd"),
+        size("run.mcap")
+    );
+    let mut group = c.benchmark_group("whirl-command");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(8));
+    group.bench_function("run", |b| b.iter(solve));
+    group.bench_function("run+record", |b| {
+        b.iter(|| {
+            let (ode, engine) = solve();
+            both(
+                &RecordedRun {
+                    view: &scene,
+                    ode: &ode,
+                    engine: Some(&engine),
+                },
+                dir.path(),
+            );
+        })
+    });
+    // The recording alone, of the same two trajectories.
+    group.bench_function("record", |b| b.iter(|| both(&run, dir.path())));
+    group.bench_function("record-mcap", |b| {
+        b.iter(|| mcap::write(&dir.path().join("run.mcap"), &run, DEFAULT_LOG_HZ).unwrap())
+    });
+    group.bench_function("record-rrd", |b| {
+        b.iter(|| {
+            rrd::write(
+                Some(&dir.path().join("run.rrd")),
+                &Live::None,
+                &run,
+                DEFAULT_LOG_HZ,
+            )
+            .unwrap()
+        })
+    });
+    group.finish();
+}
+
 fn record(c: &mut Criterion) {
+    bench_whirl_command(c);
     let shake = shake_scene();
     bench_motion(c, "shake", &shake, &|| shake_run(&shake));
     let whirl = whirl_scene(20.0);

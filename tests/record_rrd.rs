@@ -220,3 +220,54 @@ fn failed_run_leaves_a_finalized_rrd_up_to_the_failure() {
     assert!(entity_paths(&chunks).contains("/run/ode/end"));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
+
+/// The default blueprint is in the file before the recording, as the Python SDK's
+/// `rr.save(path, default_blueprint=…)` writes it: sent after the recording (what
+/// `RecordingStreamBuilder::with_default_blueprint` does), the viewer had already laid the
+/// recording out heuristically and kept that (tests/python/test_viewer.py shows it).
+#[test]
+fn blueprint_store_and_its_activation_come_before_the_recording() {
+    let scene = whirl_scene(1.0);
+    let trajectory = whirl_run(&scene, scene.run.rtol);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("whirl.rrd");
+    rrd::write(
+        Some(&path),
+        &Live::None,
+        &RecordedRun::ode(&scene, &trajectory),
+        50.0,
+    )
+    .unwrap();
+    let file = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let messages: Vec<LogMsg> = DecoderApp::decode_eager(file)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .collect();
+    let first_recording = messages
+        .iter()
+        .position(|m| !m.store_id().is_blueprint())
+        .expect("a recording");
+    assert!(
+        matches!(&messages[first_recording], LogMsg::SetStoreInfo(_)),
+        "the recording starts with its store info"
+    );
+    assert!(
+        messages[first_recording..]
+            .iter()
+            .all(|m| !m.store_id().is_blueprint()),
+        "no blueprint message after the recording started"
+    );
+    let before = &messages[..first_recording];
+    assert!(matches!(before.first(), Some(LogMsg::SetStoreInfo(_))));
+    assert!(before.iter().any(|m| matches!(m, LogMsg::ArrowMsg(..))));
+    let Some(LogMsg::BlueprintActivationCommand(activation)) = before.last() else {
+        panic!("the blueprint ends with its activation command: {:?}", before.last());
+    };
+    assert!(activation.make_default, "a default blueprint");
+    assert_eq!(&activation.blueprint_id, before[0].store_id());
+    // The recording of the same application.
+    assert_eq!(
+        messages[first_recording].store_id().application_id(),
+        before[0].store_id().application_id()
+    );
+}

@@ -1,5 +1,7 @@
-//! A run as MCAP, for Foxglove and archives: JSON messages under JSON schemas (no
-//! protobuf build), zstd-compressed chunks, message and chunk indexes, and a summary.
+//! A run as MCAP, for Foxglove and archives: the 3D scene and the body's transform as
+//! Foxglove's own protobuf messages (the `foxglove` crate's typed messages and official
+//! schemas), the state and error as JSON under JSON schemas that Foxglove's parser takes;
+//! zstd-compressed chunks, message and chunk indexes, and a summary.
 //!
 //! Channels (docs/recordings.md has the full table):
 //! - `/scene/fixed` (`foxglove.SceneUpdate`, once at t = 0): anchors, pivot circle, hoop;
@@ -13,19 +15,28 @@
 //! clock or the machine (compression is single-threaded), so the same run always gives
 //! the same bytes.
 //!
-//! The two Foxglove schemas are written here from Foxglove's published message
-//! definitions, restricted to the fields we send; Foxglove recognises a schema by its
-//! name (`foxglove.SceneUpdate`) and encoding (`jsonschema`).
+//! The messages go through the `mcap` crate's writer (not the `foxglove` crate's sink,
+//! which stamps wall-clock times and writes no metadata records), so the file keeps its
+//! metadata and its bytes stay a function of the run.
+//!
+//! JSON schemas follow the rules of Foxglove's JSON-schema parser: every property has one
+//! `type` (no `["number", "null"]`: a non-finite value is left out of its message rather
+//! than written as null), objects have `properties`, arrays have `items`.
 
 use super::view::{Fixed, ParameterValue, Pose};
 use super::{
-    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, RecordError, RecordedRun, TRAIL_COLOR,
-    logged_indices, series_names, series_values, tension_color, trail,
+    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError, RecordedRun,
+    TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail,
 };
 use crate::record::AtomicFile;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
 use ::mcap::records::{MessageHeader, Metadata};
 use ::mcap::{Compression, WriteOptions, Writer};
+use foxglove::Encode;
+use foxglove::messages::{
+    Color, Duration, FrameTransform, LinePrimitive, Point3, Pose as FoxglovePose, Quaternion,
+    SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, Vector3, line_primitive,
+};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 use std::collections::BTreeMap;
@@ -68,7 +79,7 @@ fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
-/// `time` of the Foxglove schemas.
+/// `time` of the JSON schemas.
 #[derive(Serialize, Clone, Copy)]
 struct Stamp {
     sec: u64,
@@ -83,11 +94,11 @@ fn stamp(t: f64) -> Stamp {
     }
 }
 
-#[derive(Serialize, Clone, Copy)]
-struct Vector3 {
-    x: f64,
-    y: f64,
-    z: f64,
+/// The protobuf timestamp of a simulated time (seconds fit in u32 for any run the scene
+/// limits allow).
+fn timestamp(t: f64) -> Timestamp {
+    let s = stamp(t);
+    Timestamp::new(s.sec as u32, s.nsec as u32)
 }
 
 fn vector(p: [f64; 3]) -> Vector3 {
@@ -98,12 +109,12 @@ fn vector(p: [f64; 3]) -> Vector3 {
     }
 }
 
-#[derive(Serialize, Clone, Copy)]
-struct Quaternion {
-    x: f64,
-    y: f64,
-    z: f64,
-    w: f64,
+fn point(p: [f64; 3]) -> Point3 {
+    Point3 {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
 }
 
 const IDENTITY: Quaternion = Quaternion {
@@ -113,25 +124,11 @@ const IDENTITY: Quaternion = Quaternion {
     w: 1.0,
 };
 
-#[derive(Serialize, Clone, Copy)]
-struct FoxglovePose {
-    position: Vector3,
-    orientation: Quaternion,
-}
-
 fn pose_at(p: [f64; 3]) -> FoxglovePose {
     FoxglovePose {
-        position: vector(p),
-        orientation: IDENTITY,
+        position: Some(vector(p)),
+        orientation: Some(IDENTITY),
     }
-}
-
-#[derive(Serialize, Clone, Copy)]
-struct Color {
-    r: f64,
-    g: f64,
-    b: f64,
-    a: f64,
 }
 
 fn color(c: [u8; 4]) -> Color {
@@ -144,124 +141,65 @@ fn color(c: [u8; 4]) -> Color {
     }
 }
 
-/// `foxglove.SpherePrimitive`.
-#[derive(Serialize)]
-struct Sphere {
-    pose: FoxglovePose,
-    size: Vector3,
-    color: Color,
-}
-
-fn sphere(centre: [f64; 3], radius: f64, c: [u8; 4]) -> Sphere {
+fn sphere(centre: [f64; 3], radius: f64, c: [u8; 4]) -> SpherePrimitive {
     let d = 2.0 * radius;
-    Sphere {
-        pose: pose_at(centre),
-        size: vector([d, d, d]),
-        color: color(c),
+    SpherePrimitive {
+        pose: Some(pose_at(centre)),
+        size: Some(vector([d, d, d])),
+        color: Some(color(c)),
     }
 }
 
-/// foxglove.LinePrimitive types.
-const LINE_STRIP: u8 = 0;
-const LINE_LOOP: u8 = 1;
-const LINE_LIST: u8 = 2;
-
-/// `foxglove.LinePrimitive`.
-#[derive(Serialize)]
-struct Line {
-    #[serde(rename = "type")]
-    kind: u8,
-    pose: FoxglovePose,
+fn line(
+    kind: line_primitive::Type,
+    points: &[[f64; 3]],
     thickness: f64,
-    scale_invariant: bool,
-    points: Vec<Vector3>,
-    color: Color,
-    colors: Vec<Color>,
-    indices: Vec<u32>,
-}
-
-fn line(kind: u8, points: &[[f64; 3]], thickness: f64, c: [u8; 4], colors: &[[u8; 4]]) -> Line {
-    Line {
-        kind,
-        pose: pose_at([0.0; 3]),
+    c: [u8; 4],
+    colors: &[[u8; 4]],
+) -> LinePrimitive {
+    LinePrimitive {
+        r#type: kind as i32,
+        pose: Some(pose_at([0.0; 3])),
         thickness,
         scale_invariant: false,
-        points: points.iter().map(|p| vector(*p)).collect(),
-        color: color(c),
+        points: points.iter().map(|p| point(*p)).collect(),
+        color: Some(color(c)),
         colors: colors.iter().map(|c| color(*c)).collect(),
         indices: Vec::new(),
     }
 }
 
-/// `duration` of the Foxglove schemas.
-#[derive(Serialize)]
-struct Duration {
-    sec: i64,
-    nsec: u32,
-}
-
-/// `foxglove.KeyValuePair`.
-#[derive(Serialize)]
-struct KeyValue {
-    key: String,
-    value: String,
-}
-
-/// `foxglove.SceneEntity`.
-#[derive(Serialize)]
-struct Entity {
-    timestamp: Stamp,
-    frame_id: &'static str,
-    id: String,
-    lifetime: Duration,
-    frame_locked: bool,
-    metadata: Vec<KeyValue>,
-    spheres: Vec<Sphere>,
-    lines: Vec<Line>,
-}
-
-fn entity(t: f64, id: &str, spheres: Vec<Sphere>, lines: Vec<Line>) -> Entity {
-    Entity {
-        timestamp: stamp(t),
-        frame_id: WORLD_FRAME,
+fn entity(
+    t: f64,
+    id: &str,
+    spheres: Vec<SpherePrimitive>,
+    lines: Vec<LinePrimitive>,
+) -> SceneEntity {
+    SceneEntity {
+        timestamp: Some(timestamp(t)),
+        frame_id: WORLD_FRAME.to_string(),
         id: id.to_string(),
         // Zero: shown until replaced by the next update with the same id.
-        lifetime: Duration { sec: 0, nsec: 0 },
+        lifetime: Some(Duration::new(0, 0)),
         frame_locked: false,
-        metadata: Vec::new(),
         spheres,
         lines,
+        ..Default::default()
     }
 }
 
-/// `foxglove.SceneEntityDeletion` (never sent: entities are replaced by id).
-#[derive(Serialize)]
-struct Deletion {}
-
-/// `foxglove.SceneUpdate`.
-#[derive(Serialize)]
-struct SceneUpdate {
-    deletions: Vec<Deletion>,
-    entities: Vec<Entity>,
-}
-
-/// `foxglove.FrameTransform`.
-#[derive(Serialize)]
-struct FrameTransform {
-    timestamp: Stamp,
-    parent_frame_id: &'static str,
-    child_frame_id: String,
-    translation: Vector3,
-    rotation: Quaternion,
-}
-
-/// `webdyn.PositionError`.
+/// `webdyn.PositionError`; a non-finite error is left out.
 #[derive(Serialize)]
 struct PositionError {
     timestamp: Stamp,
     t: f64,
     step: usize,
+    #[serde(skip_serializing_if = "is_not_finite")]
     position_error: f64,
+}
+
+fn is_not_finite(v: &f64) -> bool {
+    !v.is_finite()
 }
 
 // ---- JSON schemas ----
@@ -289,157 +227,18 @@ fn time_schema() -> Value {
     })
 }
 
-fn vector_schema() -> Value {
+/// The JSON schema of `/error`.
+fn position_error_schema() -> Value {
     object(
-        "foxglove.Vector3",
-        &[("x", number()), ("y", number()), ("z", number())],
-    )
-}
-
-fn quaternion_schema() -> Value {
-    object(
-        "foxglove.Quaternion",
-        &[
-            ("x", number()),
-            ("y", number()),
-            ("z", number()),
-            ("w", number()),
-        ],
-    )
-}
-
-fn color_schema() -> Value {
-    object(
-        "foxglove.Color",
-        &[
-            ("r", number()),
-            ("g", number()),
-            ("b", number()),
-            ("a", number()),
-        ],
-    )
-}
-
-fn pose_schema() -> Value {
-    object(
-        "foxglove.Pose",
-        &[
-            ("position", vector_schema()),
-            ("orientation", quaternion_schema()),
-        ],
-    )
-}
-
-/// `foxglove.SceneUpdate` (entities with sphere and line primitives; deletions).
-pub fn scene_update_schema() -> Value {
-    let sphere = object(
-        "foxglove.SpherePrimitive",
-        &[
-            ("pose", pose_schema()),
-            ("size", vector_schema()),
-            ("color", color_schema()),
-        ],
-    );
-    let line = object(
-        "foxglove.LinePrimitive",
-        &[
-            (
-                "type",
-                json!({
-                    "title": "foxglove.LineType",
-                    "oneOf": [
-                        { "title": "LINE_STRIP", "const": LINE_STRIP },
-                        { "title": "LINE_LOOP", "const": LINE_LOOP },
-                        { "title": "LINE_LIST", "const": LINE_LIST },
-                    ],
-                }),
-            ),
-            ("pose", pose_schema()),
-            ("thickness", number()),
-            ("scale_invariant", json!({ "type": "boolean" })),
-            (
-                "points",
-                json!({ "type": "array", "items": vector_schema() }),
-            ),
-            ("color", color_schema()),
-            (
-                "colors",
-                json!({ "type": "array", "items": color_schema() }),
-            ),
-            (
-                "indices",
-                json!({ "type": "array", "items": { "type": "integer", "minimum": 0 } }),
-            ),
-        ],
-    );
-    let key_value = object(
-        "foxglove.KeyValuePair",
-        &[
-            ("key", json!({ "type": "string" })),
-            ("value", json!({ "type": "string" })),
-        ],
-    );
-    let entity = object(
-        "foxglove.SceneEntity",
+        "webdyn.PositionError",
         &[
             ("timestamp", time_schema()),
-            ("frame_id", json!({ "type": "string" })),
-            ("id", json!({ "type": "string" })),
+            ("t", number()),
+            ("step", json!({ "type": "integer" })),
             (
-                "lifetime",
-                json!({
-                    "type": "object",
-                    "title": "duration",
-                    "properties": {
-                        "sec": { "type": "integer" },
-                        "nsec": { "type": "integer", "minimum": 0, "maximum": 999_999_999 },
-                    },
-                }),
+                "position_error",
+                json!({ "type": "number", "description": "|engine − ODE| of the body, m; absent when not finite" }),
             ),
-            ("frame_locked", json!({ "type": "boolean" })),
-            ("metadata", json!({ "type": "array", "items": key_value })),
-            ("spheres", json!({ "type": "array", "items": sphere })),
-            ("lines", json!({ "type": "array", "items": line })),
-        ],
-    );
-    let deletion = object(
-        "foxglove.SceneEntityDeletion",
-        &[
-            ("timestamp", time_schema()),
-            (
-                "type",
-                json!({
-                    "title": "foxglove.SceneEntityDeletionType",
-                    "oneOf": [
-                        { "title": "MATCHING_ID", "const": 0 },
-                        { "title": "ALL", "const": 1 },
-                    ],
-                }),
-            ),
-            ("id", json!({ "type": "string" })),
-        ],
-    );
-    let mut schema = object(
-        "foxglove.SceneUpdate",
-        &[
-            ("deletions", json!({ "type": "array", "items": deletion })),
-            ("entities", json!({ "type": "array", "items": entity })),
-        ],
-    );
-    schema["description"] = json!("An update to the entities displayed in a 3D scene");
-    schema
-}
-
-/// `foxglove.FrameTransform`.
-pub fn frame_transform_schema() -> Value {
-    object(
-        "foxglove.FrameTransform",
-        &[
-            ("timestamp", time_schema()),
-            ("parent_frame_id", json!({ "type": "string" })),
-            ("child_frame_id", json!({ "type": "string" })),
-            ("translation", vector_schema()),
-            ("rotation", quaternion_schema()),
         ],
     )
 }
@@ -487,8 +286,9 @@ fn layout_properties(nodes: &[Node]) -> Map<String, Value> {
     nodes
         .iter()
         .map(|node| match node {
-            // A non-finite value is written as null (JSON has no NaN).
-            Node::Leaf { key, .. } => (key.clone(), json!({ "type": ["number", "null"] })),
+            // One type: Foxglove's parser refuses a list of types. A non-finite value
+            // (JSON has no NaN) is left out of its message.
+            Node::Leaf { key, .. } => (key.clone(), json!({ "type": "number" })),
             Node::Group { key, children } => (
                 key.clone(),
                 json!({ "type": "object", "properties": layout_properties(children) }),
@@ -528,10 +328,14 @@ struct Group<'a> {
 impl Serialize for Group<'_> {
     fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
         use serde::ser::SerializeMap;
-        let mut map = serializer.serialize_map(Some(self.nodes.len()))?;
+        let mut map = serializer.serialize_map(None)?;
         for node in self.nodes {
             match node {
-                Node::Leaf { key, index } => map.serialize_entry(key, &self.values[*index])?,
+                Node::Leaf { key, index } => {
+                    if self.values[*index].is_finite() {
+                        map.serialize_entry(key, &self.values[*index])?
+                    }
+                }
                 Node::Group { key, children } => map.serialize_entry(
                     key,
                     &Group {
@@ -554,7 +358,11 @@ impl Serialize for StateMessage<'_> {
         map.serialize_entry("step", &self.step)?;
         for node in self.nodes {
             match node {
-                Node::Leaf { key, index } => map.serialize_entry(key, &self.values[*index])?,
+                Node::Leaf { key, index } => {
+                    if self.values[*index].is_finite() {
+                        map.serialize_entry(key, &self.values[*index])?
+                    }
+                }
                 Node::Group { key, children } => map.serialize_entry(
                     key,
                     &Group {
@@ -613,7 +421,21 @@ impl<W: Write + Seek> McapOut<W> {
             .add_channel(schema_id, topic, "json", &BTreeMap::new())
     }
 
-    fn send(&mut self, channel: u16, t: f64, message: &impl Serialize) -> ::mcap::McapResult<()> {
+    /// A channel of one of Foxglove's message types, under its official schema.
+    fn typed_channel<T: Encode>(&mut self, topic: &str) -> ::mcap::McapResult<u16> {
+        let schema = T::get_schema().expect("Foxglove's messages have schemas");
+        let schema_id = self
+            .writer
+            .add_schema(&schema.name, &schema.encoding, &schema.data)?;
+        self.writer.add_channel(
+            schema_id,
+            topic,
+            &T::get_message_encoding(),
+            &BTreeMap::new(),
+        )
+    }
+
+    fn header(&mut self, channel: u16, t: f64) -> MessageHeader {
         let sequence = self.sequence.entry(channel).or_insert(0);
         let header = MessageHeader {
             channel_id: channel,
@@ -622,8 +444,29 @@ impl<W: Write + Seek> McapOut<W> {
             publish_time: nanos(t),
         };
         *sequence += 1;
+        header
+    }
+
+    /// Send a JSON message.
+    fn send(&mut self, channel: u16, t: f64, message: &impl Serialize) -> ::mcap::McapResult<()> {
+        let header = self.header(channel, t);
         self.buffer.clear();
         serde_json::to_writer(&mut self.buffer, message).expect("messages serialise to JSON");
+        self.writer.write_to_known_channel(&header, &self.buffer)
+    }
+
+    /// Send a Foxglove message, protobuf-encoded.
+    fn send_typed<T: Encode>(
+        &mut self,
+        channel: u16,
+        t: f64,
+        message: &T,
+    ) -> ::mcap::McapResult<()> {
+        let header = self.header(channel, t);
+        self.buffer.clear();
+        message
+            .encode(&mut self.buffer)
+            .expect("a growing buffer holds any message");
         self.writer.write_to_known_channel(&header, &self.buffer)
     }
 
@@ -635,11 +478,9 @@ impl<W: Write + Seek> McapOut<W> {
         let view = run.view;
         let fixed = view.fixed();
         self.write_metadata(run)?;
-        let scene_schema = scene_update_schema();
-        let fixed_channel = self.channel("/scene/fixed", "foxglove.SceneUpdate", &scene_schema)?;
-        self.send(fixed_channel, 0.0, &fixed_scene(&fixed))?;
-        self.tf_channel =
-            self.channel("/tf", "foxglove.FrameTransform", &frame_transform_schema())?;
+        let fixed_channel = self.typed_channel::<SceneUpdate>("/scene/fixed")?;
+        self.send_typed(fixed_channel, 0.0, &fixed_scene(&fixed))?;
+        self.tf_channel = self.typed_channel::<FrameTransform>("/tf")?;
 
         let primary = run.primary();
         let indices = logged_indices(primary.samples.len(), primary.sample_dt, log_hz);
@@ -653,11 +494,7 @@ impl<W: Write + Seek> McapOut<W> {
             if trajectory.samples.is_empty() {
                 continue;
             }
-            let scene_channel = self.channel(
-                &format!("/scene/{solver}"),
-                "foxglove.SceneUpdate",
-                &scene_schema,
-            )?;
+            let scene_channel = self.typed_channel::<SceneUpdate>(&format!("/scene/{solver}"))?;
             let state_channel =
                 self.channel(&format!("/{solver}/state"), &state_name, &state_schema)?;
             streams.push(Stream {
@@ -674,15 +511,7 @@ impl<W: Write + Seek> McapOut<W> {
             .map(|e| logged_indices(e.len(), primary.sample_dt, log_hz))
             .unwrap_or_default();
         let error_channel = if error.is_some() {
-            let schema = object(
-                "webdyn.PositionError",
-                &[
-                    ("timestamp", time_schema()),
-                    ("t", number()),
-                    ("step", json!({ "type": "integer" })),
-                    ("position_error", number()),
-                ],
-            );
+            let schema = position_error_schema();
             Some(self.channel("/error", "webdyn.PositionError", &schema)?)
         } else {
             None
@@ -743,22 +572,22 @@ impl<W: Write + Seek> McapOut<W> {
         let sample = &trajectory.samples[k];
         let t = sample.time();
         let pose = run.view.pose(sample);
-        self.send(
+        self.send_typed(
             self.tf_channel,
             t,
             &FrameTransform {
-                timestamp: stamp(t),
-                parent_frame_id: WORLD_FRAME,
+                timestamp: Some(timestamp(t)),
+                parent_frame_id: WORLD_FRAME.to_string(),
                 child_frame_id: format!("{solver}_body"),
-                translation: vector(pose.body),
-                rotation: IDENTITY,
+                translation: Some(vector(pose.body)),
+                rotation: Some(IDENTITY),
             },
         )?;
         let path = trail(trajectory, &stream.indices, i);
         let ghost = run.is_ghost(trajectory.solver);
         let fixed = run.view.fixed();
         let update = solver_scene(solver, t, &pose, &path, &fixed, ghost, max_tension);
-        self.send(stream.scene_channel, t, &update)?;
+        self.send_typed(stream.scene_channel, t, &update)?;
         let values = series_values(run.view, sample);
         self.send(
             stream.state_channel,
@@ -843,7 +672,7 @@ fn fixed_scene(fixed: &Fixed) -> SceneUpdate {
             circle.name,
             Vec::new(),
             vec![line(
-                LINE_LOOP,
+                line_primitive::Type::LineLoop,
                 &points,
                 0.2 * fixed.body_radius,
                 PIVOT_COLOR,
@@ -880,7 +709,7 @@ fn solver_scene(
             t,
             &format!("{solver}/legs"),
             Vec::new(),
-            vec![line(LINE_LIST, &points, 0.3 * r, tint(LEG_COLOR), &[])],
+            vec![line(line_primitive::Type::LineList, &points, 0.3 * r, tint(LEG_COLOR), &[])],
         ));
     }
     if !pose.strands.is_empty() {
@@ -901,7 +730,7 @@ fn solver_scene(
             t,
             &format!("{solver}/strands"),
             Vec::new(),
-            vec![line(LINE_LIST, &points, 0.2 * r, tint(BODY_COLOR), &colors)],
+            vec![line(line_primitive::Type::LineList, &points, 0.2 * r, tint(BODY_COLOR), &colors)],
         ));
     }
     if let Some(pivot) = pose.pivot {
@@ -917,11 +746,197 @@ fn solver_scene(
             t,
             &format!("{solver}/trail"),
             Vec::new(),
-            vec![line(LINE_STRIP, path, 0.15 * r, tint(TRAIL_COLOR), &[])],
+            vec![line(line_primitive::Type::LineStrip, path, 0.15 * r, tint(TRAIL_COLOR), &[])],
         ));
     }
     SceneUpdate {
         deletions: Vec::new(),
         entities,
     }
+}
+
+/// A Foxglove layout for the recordings of `run` (Foxglove's *Import layout* file): a 3D
+/// panel in the display frame `world` showing every scene topic, its camera aimed at the
+/// fixed geometry and the first pose and backed off to frame them (Foxglove's default
+/// camera sits 20 m away, far from a scene of centimetres), its grid and axes scaled to
+/// the scene; beside it a column of plots made from the run's series as the Rerun layout
+/// makes them — the drawn solver's state, the ungrouped series (energy, Jacobi integral)
+/// of every solver, each further group (strand tensions) — and the engine − ODE error.
+pub fn foxglove_layout<S: Sample>(run: &RecordedRun<S>) -> Value {
+    let view = run.view;
+    let fixed = view.fixed();
+    let mut points: Vec<[f64; 3]> = fixed.anchors.clone();
+    for c in &fixed.circles {
+        for (dx, dy) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
+            points.push([
+                c.centre[0] + dx * c.radius,
+                c.centre[1] + dy * c.radius,
+                c.centre[2],
+            ]);
+        }
+    }
+    if let Some(first) = run.primary().samples.first() {
+        let pose = view.pose(first);
+        points.push(pose.body);
+        points.extend(pose.legs.iter().flatten());
+        points.extend(pose.strands.iter().flat_map(|s| [s.anchor, s.end]));
+        points.extend(pose.pivot);
+    }
+    let (mut low, mut high) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in points.iter().filter(|p| p.iter().all(|v| v.is_finite())) {
+        for ((l, h), v) in low.iter_mut().zip(high.iter_mut()).zip(p) {
+            *l = l.min(*v);
+            *h = h.max(*v);
+        }
+    }
+    let (centre, radius) = if low[0].is_finite() {
+        let centre: Vec<f64> = (0..3).map(|i| 0.5 * (low[i] + high[i])).collect();
+        let half: Vec<f64> = (0..3).map(|i| 0.5 * (high[i] - low[i])).collect();
+        let r = (half[0] * half[0] + half[1] * half[1] + half[2] * half[2]).sqrt();
+        (centre, r.max(4.0 * fixed.body_radius))
+    } else {
+        (vec![0.0; 3], 4.0 * fixed.body_radius)
+    };
+    // A sphere of radius r fills a 45° field of view from r / sin 22.5° ≈ 2.6 r.
+    let distance = round2(3.0 * radius);
+    let centre: Vec<f64> = centre.iter().map(|&c| round_to(c, distance / 100.0)).collect();
+    let grid = round2(4.0 * radius);
+
+    let mut topics = Map::new();
+    topics.insert("/scene/fixed".into(), json!({ "visible": true }));
+    let mut transforms = Map::new();
+    transforms.insert("frame:world".into(), json!({ "visible": true }));
+    for t in run.trajectories() {
+        let solver = t.solver.name();
+        topics.insert(format!("/scene/{solver}"), json!({ "visible": true }));
+        // The body frames' axes would hide the body: off.
+        transforms.insert(format!("frame:{solver}_body"), json!({ "visible": false }));
+    }
+    let three_d = json!({
+        "cameraState": {
+            "distance": distance,
+            "perspective": true,
+            "phi": 60.0,
+            "thetaOffset": 45.0,
+            "target": centre,
+            "targetOffset": [0.0, 0.0, 0.0],
+            "targetOrientation": [0.0, 0.0, 0.0, 1.0],
+            "fovy": 45.0,
+            "near": round2(distance / 1000.0),
+            "far": round2(distance * 1000.0),
+        },
+        "followMode": "follow-none",
+        "followTf": WORLD_FRAME,
+        "scene": {
+            "transforms": { "showLabel": false, "axisScale": round2(radius) },
+        },
+        "transforms": transforms,
+        "topics": topics,
+        "layers": {
+            "grid": {
+                "layerId": "foxglove.Grid",
+                "instanceId": "grid",
+                "label": "Grid",
+                "visible": true,
+                "frameLocked": true,
+                "size": grid,
+                "divisions": 10,
+                "lineWidth": 1,
+                "color": "#248eff",
+                "position": [0.0, 0.0, 0.0],
+                "rotation": [0.0, 0.0, 0.0],
+                "order": 1,
+            },
+        },
+        "foxglovePanelTitle": "3D scene",
+    });
+
+    let mut config = Map::new();
+    config.insert("3D!scene".into(), three_d);
+    let mut panels = vec!["3D!scene".to_string()];
+    for (k, plot) in super::plots(run).into_iter().enumerate() {
+        let id = format!("Plot!{k}");
+        let paths: Vec<Value> = plot
+            .lines
+            .iter()
+            .map(|line| {
+                let (value, label) = match line {
+                    PlotLine::Series { solver, name } => (
+                        format!("/{solver}/state.{}", name.replace('/', ".")),
+                        format!("{} ({solver})", name.rsplit('/').next().unwrap_or(name)),
+                    ),
+                    PlotLine::PositionError => {
+                        ("/error.position_error".to_string(), "|engine − ODE|".to_string())
+                    }
+                };
+                json!({
+                    "value": value,
+                    "enabled": true,
+                    "timestampMethod": "receiveTime",
+                    "label": label,
+                })
+            })
+            .collect();
+        config.insert(
+            id.clone(),
+            json!({
+                "paths": paths,
+                "showLegend": true,
+                "legendDisplay": "floating",
+                "showPlotValuesInLegend": false,
+                "showXAxisLabels": true,
+                "showYAxisLabels": true,
+                "isSynced": true,
+                "xAxisVal": "timestamp",
+                "sidebarDimension": 240,
+                "foxglovePanelTitle": plot.title,
+            }),
+        );
+        panels.push(id);
+    }
+    // The plots in one column, equal heights: nested splits, each first part 1/n.
+    let mut plot_ids = panels.split_off(1);
+    let tree = match plot_ids.pop() {
+        None => json!("3D!scene"),
+        Some(last) => {
+            let mut column = Value::String(last);
+            for (n, id) in plot_ids.into_iter().rev().enumerate() {
+                column = json!({
+                    "first": id,
+                    "second": column,
+                    "direction": "column",
+                    "splitPercentage": round2(100.0 / (n as f64 + 2.0)),
+                });
+            }
+            json!({ "first": "3D!scene", "second": column, "direction": "row", "splitPercentage": 62 })
+        }
+    };
+    json!({
+        "configById": config,
+        "globalVariables": {},
+        "userNodes": {},
+        "playbackConfig": { "speed": 1.0 },
+        "layout": tree,
+    })
+}
+
+/// `v` to two significant digits (camera and grid sizes need no more, and a layout file
+/// should not change with the last digits of a run).
+fn round2(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(1 - v.abs().log10().floor() as i32);
+    (v * scale).round() / scale
+}
+
+/// `v` to a multiple of `step`'s leading power of ten.
+fn round_to(v: f64, step: f64) -> f64 {
+    if step <= 0.0 || !step.is_finite() {
+        return v;
+    }
+    let unit = 10f64.powi(step.log10().floor() as i32);
+    let r = (v / unit).round() * unit;
+    // Clear the binary noise of the product (0.30000000000000004).
+    format!("{r:.12}").parse::<f64>().unwrap_or(r) + 0.0
 }

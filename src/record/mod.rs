@@ -270,6 +270,94 @@ pub fn series_values<S: Sample>(view: &dyn View<S>, sample: &S) -> Vec<f64> {
     values
 }
 
+/// A plotted line of the default layouts.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PlotLine {
+    /// Series `name` (of [`series_names`]) of `solver`'s run.
+    Series {
+        /// Whose run.
+        solver: Solver,
+        /// The series' `/`-separated name (`state/theta`, `energy`).
+        name: String,
+    },
+    /// |engine − ODE| of the body position.
+    PositionError,
+}
+
+/// One plot of the default layouts (the .rrd's blueprint, the Foxglove layout).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Plot {
+    /// Title; it names the solver and the group, so it differs from every entity name.
+    pub title: String,
+    /// Its lines.
+    pub lines: Vec<PlotLine>,
+}
+
+/// The plots beside the 3D scene, made from the series alone so every motion gets its
+/// own: the drawn solver's `state/…` series, the ungrouped series (energy, Jacobi
+/// integral) of every solver together, each further group (`tension/…`) of the drawn
+/// solver, and the engine − ODE position error when both ran.
+pub fn plots<S: Sample>(run: &RecordedRun<S>) -> Vec<Plot> {
+    let primary = run.primary().solver;
+    let names = series_names(run.view);
+    let mut groups: Vec<(&str, Vec<&String>)> = Vec::new();
+    let mut leaves: Vec<&String> = Vec::new();
+    for name in &names {
+        match name.split_once('/') {
+            Some((group, _)) => match groups.iter_mut().find(|(g, _)| *g == group) {
+                Some((_, members)) => members.push(name),
+                None => groups.push((group, vec![name])),
+            },
+            None => leaves.push(name),
+        }
+    }
+    let unit = run.view.fixed().tension_unit;
+    let mut plots: Vec<Plot> = groups
+        .iter()
+        .map(|(group, members)| Plot {
+            title: if *group == "tension" {
+                format!("{primary} tension ({unit})")
+            } else {
+                format!("{primary} {group}")
+            },
+            lines: members
+                .iter()
+                .map(|&m| PlotLine::Series {
+                    solver: primary,
+                    name: m.clone(),
+                })
+                .collect(),
+        })
+        .collect();
+    if !leaves.is_empty() {
+        let solvers: Vec<Solver> = run.trajectories().iter().map(|t| t.solver).collect();
+        let listed: Vec<&str> = solvers.iter().map(|s| s.name()).collect();
+        let leaf_names: Vec<&str> = leaves.iter().map(|l| l.as_str()).collect();
+        plots.insert(
+            1.min(plots.len()),
+            Plot {
+                title: format!("{} ({})", leaf_names.join(", "), listed.join(", ")),
+                lines: solvers
+                    .iter()
+                    .flat_map(|&solver| {
+                        leaves.iter().map(move |&l| PlotLine::Series {
+                            solver,
+                            name: l.clone(),
+                        })
+                    })
+                    .collect(),
+            },
+        );
+    }
+    if run.engine.is_some() {
+        plots.push(Plot {
+            title: "engine vs ODE position error (m)".into(),
+            lines: vec![PlotLine::PositionError],
+        });
+    }
+    plots
+}
+
 /// Colour of a strand, RGBA: slack strands light grey and translucent; taut ones from
 /// yellow (barely taut) to red (at `max_tension`).
 pub fn tension_color(tension: f64, max_tension: f64) -> [u8; 4] {

@@ -13,12 +13,17 @@
 
 use super::view::ParameterValue;
 use super::{
-    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, RecordError, RecordedRun, TRAIL_COLOR,
-    logged_indices, series_names, series_values, tension_color, trail,
+    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError, RecordedRun,
+    TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail,
 };
 use crate::record::AtomicPath;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
-use ::rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TimeSeriesView, Vertical};
+use ::rerun::blueprint::components::PanelState;
+use ::rerun::blueprint::{
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
+    TimePanel, TimeSeriesView, Vertical,
+};
+use ::rerun::external::re_log_types::LogMsg;
 use ::rerun::sink::{FileSink, GrpcSink, LogSink};
 use ::rerun::{
     AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars,
@@ -105,6 +110,15 @@ pub fn write<S: Sample>(
     if sinks.is_empty() {
         return live_error.map_or(Ok(()), Err);
     }
+    // The default blueprint goes to every sink before the recording starts, as the
+    // Python SDK's `rr.save(path, default_blueprint=…)` does. Sent after the recording's
+    // store info (what `RecordingStreamBuilder::with_default_blueprint` does), it reaches
+    // a viewer that has already made a heuristic layout for the recording, and the viewer
+    // keeps that (seen in the 0.36.3 web viewer: tests/python/test_viewer.py).
+    let layout = blueprint_messages(run)?;
+    for sink in &sinks {
+        sink.send_all(layout.clone());
+    }
     let rec = RecordingStreamBuilder::new(APPLICATION_ID)
         // The id stays random (Rerun's default): two runs of one scene opened together
         // must stay two recordings. An explicit id would also suppress the name.
@@ -112,7 +126,6 @@ pub fn write<S: Sample>(
         // Explicit: the RERUN=off environment variable must not silently empty a file
         // the user asked for.
         .enabled(true)
-        .with_default_blueprint(blueprint(run))
         .set_sinks(sinks)
         .map_err(rerun_error)?;
     rec.set_log_time_enabled(false);
@@ -146,45 +159,69 @@ pub fn write<S: Sample>(
     flushed
 }
 
-/// The default layout: the 3D scene beside the plots of the drawn solver.
+/// The messages of the default blueprint (its store and the command that makes it the
+/// application's default), without a recording: logged through a throw-away in-memory
+/// stream, of which only the blueprint store's messages are kept.
+fn blueprint_messages<S: Sample>(run: &RecordedRun<S>) -> Result<Vec<LogMsg>, RecordError> {
+    let (carrier, storage) = RecordingStreamBuilder::new(APPLICATION_ID)
+        .enabled(true)
+        .memory()
+        .map_err(rerun_error)?;
+    blueprint(run)
+        .send(
+            &carrier,
+            BlueprintActivation {
+                // A default: the viewer uses it for a recording without a layout of its
+                // own and on "reset to default blueprint", and leaves a layout the user
+                // made alone.
+                make_active: false,
+                make_default: true,
+            },
+        )
+        .map_err(rerun_error)?;
+    let messages: Vec<LogMsg> = storage
+        .take()
+        .into_iter()
+        .filter(|m| m.store_id().is_blueprint())
+        .collect();
+    drop(carrier);
+    Ok(messages)
+}
+
+/// Title of the 3D view of the default layout.
+pub const SCENE_VIEW_TITLE: &str = "3D scene";
+
+/// The default layout: the 3D scene, two thirds of the width, beside a column of the
+/// plots ([`super::plots`]); the side panels collapsed so the scene is large; the time
+/// panel on `sim_time`.
 fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
-    let primary = run.primary().solver.name();
-    let mut plots = vec![
-        TimeSeriesView::new("state")
-            .with_origin(format!("/plots/{primary}/state"))
-            .into(),
-        TimeSeriesView::new("energy / first integral")
+    let plots = super::plots(run)
+        .into_iter()
+        .map(|plot| {
             // Explicit paths: entity path filters have no `*` for one level.
-            .with_contents(
-                ["ode", "engine"]
-                    .iter()
-                    .flat_map(|s| [format!("/plots/{s}/energy"), format!("/plots/{s}/jacobi")]),
-            )
-            .into(),
-    ];
-    if run
-        .view
-        .series_names()
-        .iter()
-        .any(|n| n.starts_with("tension/"))
-    {
-        plots.push(
-            TimeSeriesView::new("strand tension")
-                .with_origin(format!("/plots/{primary}/tension"))
+            let contents = plot.lines.iter().map(|line| match line {
+                PlotLine::Series { solver, name } => format!("/plots/{solver}/{name}"),
+                PlotLine::PositionError => "/plots/error/position".to_string(),
+            });
+            TimeSeriesView::new(plot.title).with_contents(contents).into()
+        })
+        .collect::<Vec<ContainerLike>>();
+    Blueprint::new(
+        Horizontal::new([
+            Spatial3DView::new(SCENE_VIEW_TITLE)
+                .with_origin("/world")
                 .into(),
-        );
-    }
-    if run.engine.is_some() {
-        plots.push(
-            TimeSeriesView::new("engine − ODE position error")
-                .with_origin("/plots/error")
-                .into(),
-        );
-    }
-    Blueprint::new(Horizontal::new([
-        Spatial3DView::new("scene").with_origin("/world").into(),
-        Vertical::new(plots).into(),
-    ]))
+            Vertical::new(plots).into(),
+        ])
+        .with_column_shares([2.0, 1.0]),
+    )
+    .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+    .with_time_panel(
+        TimePanel::new()
+            .with_timeline("sim_time")
+            .with_state(PanelState::Collapsed),
+    )
 }
 
 fn f32x3(p: [f64; 3]) -> [f32; 3] {

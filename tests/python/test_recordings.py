@@ -127,18 +127,31 @@ def summary_of(path: Path):
         return reader.get_summary(), reader.get_header()
 
 
+# Channels carrying Foxglove's own messages (protobuf, the official schemas); the others
+# are JSON under JSON schemas.
+FOXGLOVE_TOPICS = {"/scene/fixed": "SceneUpdate", "/scene/ode": "SceneUpdate",
+                   "/scene/engine": "SceneUpdate", "/tf": "FrameTransform"}
+
+
 @pytest.mark.parametrize("command", COMMANDS)
 def test_mcap_summary_schemas_and_counts_match_the_run(recordings, command) -> None:
+    import foxglove.messages
+
     run = recordings[command]
     summary, _ = summary_of(run.mcap)
     schemas = {s.name: s for s in summary.schemas.values()}
-    assert schemas["foxglove.SceneUpdate"].encoding == "jsonschema"
-    assert schemas["foxglove.FrameTransform"].encoding == "jsonschema"
+    # Foxglove's official schemas, byte for byte as the foxglove-sdk package has them.
+    for name in ["SceneUpdate", "FrameTransform"]:
+        official = getattr(foxglove.messages, name).get_schema()
+        stored = schemas[f"foxglove.{name}"]
+        assert (stored.encoding, stored.data) == (official.encoding, official.data)
+        assert stored.encoding == "protobuf"
     assert schemas[f"webdyn.{command}.State"].encoding == "jsonschema"
-    json.loads(schemas["foxglove.SceneUpdate"].data)  # a real JSON schema
     topics = {c.topic: c for c in summary.channels.values()}
     assert set(topics) == TOPICS
-    assert all(c.message_encoding == "json" for c in topics.values())
+    for topic, channel in topics.items():
+        expected = "protobuf" if topic in FOXGLOVE_TOPICS else "json"
+        assert channel.message_encoding == expected, topic
 
     stats = summary.statistics
     counts = {topic: stats.channel_message_counts[c.id] for topic, c in topics.items()}
@@ -199,22 +212,72 @@ def strict(schema):
     return schema
 
 
-@pytest.mark.parametrize("command", COMMANDS)
-def test_mcap_messages_conform_to_their_json_schemas(recordings, command) -> None:
-    import jsonschema
+def foxglove_parser_accepts(schema, path="") -> None:
+    """Foxglove's JSON-schema parser rules (Foxglove Studio's parseJsonSchema, as in
+    Lichtblick): an object at the root, and every property an enum (oneOf of numeric
+    consts) or exactly one type out of boolean/string/number/integer/object/array, with
+    objects recursing and array items primitive or object. It rejects anything else
+    (e.g. "type": ["number", "null"]) and drops the topic."""
+    assert schema.get("type") == "object", f"{path}: root/nested type must be object"
+    for name, field in schema.get("properties", {}).items():
+        at = f"{path}.{name}"
+        if "oneOf" in field:
+            assert all(isinstance(v.get("const"), (int, float)) for v in field["oneOf"]), at
+            continue
+        kind = field.get("type")
+        assert isinstance(kind, str), f"{at}: unsupported type {kind!r}"
+        if kind == "object":
+            foxglove_parser_accepts(field, at)
+        elif kind == "array":
+            items = field.get("items", {})
+            if items.get("type") == "object":
+                foxglove_parser_accepts(items, at)
+            else:
+                assert items.get("type") in {"boolean", "string", "number", "integer"}, at
+        else:
+            assert kind in {"boolean", "string", "number", "integer"}, f"{at}: {kind!r}"
 
+
+def test_parser_rules_refuse_nullable_numbers() -> None:
+    with pytest.raises(AssertionError):
+        foxglove_parser_accepts({"type": "object",
+                                 "properties": {"energy": {"type": ["number", "null"]}}})
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_mcap_messages_conform_to_their_schemas(recordings, command) -> None:
+    """JSON channels: the schema passes Foxglove's parser rules and every message
+    validates against it (closed). Foxglove channels: every message parses with the
+    official protobuf schema of the foxglove-sdk package, completely (serialising it again
+    gives the same bytes, so no field is unknown to the schema)."""
+    import foxglove.messages
+    import jsonschema
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+    def protobuf_class(name):
+        schema = getattr(foxglove.messages, name).get_schema()
+        pool = descriptor_pool.DescriptorPool()
+        for file in descriptor_pb2.FileDescriptorSet.FromString(schema.data).file:
+            pool.Add(file)
+        return message_factory.GetMessageClass(pool.FindMessageTypeByName(schema.name))
+
+    classes = {name: protobuf_class(name) for name in set(FOXGLOVE_TOPICS.values())}
+    checked = {}
     with recordings[command].mcap.open("rb") as f:
         reader = make_reader(f)
         validators = {}
-        checked = {}
         for schema, channel, message in reader.iter_messages():
-            if channel.topic not in validators:
-                validators[channel.topic] = jsonschema.Draft202012Validator(
-                    strict(json.loads(schema.data))
-                )
-                checked[channel.topic] = 0
-            # The first 20 messages of each channel (the rest have the same shape).
-            if checked[channel.topic] < 20:
-                validators[channel.topic].validate(json.loads(message.data))
-                checked[channel.topic] += 1
+            topic = channel.topic
+            if topic in FOXGLOVE_TOPICS:
+                decoded = classes[FOXGLOVE_TOPICS[topic]].FromString(message.data)
+                assert decoded.SerializeToString(deterministic=True) == message.data, topic
+            else:
+                if topic not in validators:
+                    parsed = json.loads(schema.data)
+                    foxglove_parser_accepts(parsed, schema.name)
+                    validators[topic] = jsonschema.Draft202012Validator(strict(parsed))
+                validators[topic].validate(json.loads(message.data))
+            checked[topic] = checked.get(topic, 0) + 1
     assert set(checked) == TOPICS
+    # The scenes are what the 3D panel draws: the body and strands/legs in frame world.
+    assert checked["/scene/fixed"] == 1

@@ -1,0 +1,254 @@
+"""The .rrd of each motion opened in the real Rerun web viewer, as a person would: the
+viewer of the pinned rerun-sdk (`rerun --serve-web`) serves the recording, Debian's
+chromium shows it headless (WebGL on SwiftShader: there is no GPU, and the WebGPU path
+panics in software), and the screenshot must show the default layout — every view title
+the recording's blueprint gives, read back by OCR (tesseract), the 3D scene on the left,
+large, the plots in a column on its right, and the time panel on `sim_time`. Rerun's
+heuristic layout (what the viewer shows when it ignores the blueprint) has none of
+these titles.
+
+Tools: chromium and tesseract-ocr (Debian), node with playwright-core
+(`npm ci --prefix tests/viewer`). Without them the test is skipped with a message saying
+what is missing; `.ci/run` installs them.
+
+`WEBDYN_UPDATE_SCREENSHOTS=1` copies each final screenshot to
+docs/recordings/<command>.png (the ones in the README).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.parse
+import urllib.request
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO, binary
+
+VIEWER_DIR = REPO / "tests" / "viewer"
+SCREENSHOT_DIR = REPO / "docs" / "recordings"
+WIDTH, HEIGHT = 1600, 900
+# Seconds to wait for the viewer to load the recording and lay it out (SwiftShader is
+# slow: a few seconds for these files on 2 cores).
+LOAD_TIMEOUT = float(os.environ.get("WEBDYN_VIEWER_TIMEOUT", "120"))
+
+# (command, arguments, titles the default layout must show). A motion's views come from
+# its series (src/record/rerun.rs, `plot_views`): the drawn solver's state, the ungrouped
+# series of both solvers, each further group, the engine − ODE error.
+CASES = [
+    ("shake", [], ["3D scene", "engine state", "energy (ode, engine)",
+                   "engine tension (N)", "engine vs ODE position error (m)"]),
+    ("whirl", [], ["3D scene", "engine state", "jacobi (ode, engine)",
+                   "engine vs ODE position error (m)"]),
+    ("vibrate", [], ["3D scene", "engine state", "energy (ode, engine)",
+                     "engine tension (N)", "engine vs ODE position error (m)"]),
+]
+
+
+def missing_tools() -> list[str]:
+    missing = []
+    for tool in ["chromium", "tesseract", "node"]:
+        if shutil.which(tool) is None:
+            missing.append(tool)
+    if not (VIEWER_DIR / "node_modules" / "playwright-core").is_dir():
+        missing.append("playwright-core (npm ci --prefix tests/viewer)")
+    return missing
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def tokens(text: str) -> list[str]:
+    return [t for t in (re.sub(r"[^a-z0-9]", "", w.lower()) for w in text.split()) if t]
+
+
+@dataclass
+class Word:
+    text: str
+    left: int
+    top: int
+    line: tuple[int, int, int]
+
+
+def ocr_words(png: Path, scale: int = 3) -> list[Word]:
+    """Words tesseract reads in the screenshot, with their positions in screenshot pixels.
+    The viewer's fonts are small: the image is enlarged first."""
+    from PIL import Image
+
+    image = Image.open(png).convert("L")
+    big = png.with_suffix(".ocr.png")
+    image.resize((image.width * scale, image.height * scale), Image.LANCZOS).save(big)
+    result = subprocess.run(
+        ["tesseract", str(big), "-", "--psm", "11", "tsv"],
+        capture_output=True, text=True, check=True,
+    )
+    big.unlink()
+    words = []
+    for row in result.stdout.splitlines()[1:]:
+        cells = row.split("\t")
+        if len(cells) == 12 and cells[11].strip():
+            block, par, line = int(cells[2]), int(cells[3]), int(cells[4])
+            words.append(Word(cells[11], int(cells[6]) // scale, int(cells[7]) // scale,
+                              (block, par, line)))
+    return words
+
+
+def find_title(words: list[Word], title: str) -> Word | None:
+    """The first word of `title` where its words follow one another on one OCR line."""
+    wanted = tokens(title)
+    normal = [(tokens(w.text) or [""])[0] if tokens(w.text) else "" for w in words]
+    for i in range(len(words)):
+        j, k = i, 0
+        while k < len(wanted) and j < len(words) and words[j].line == words[i].line:
+            if normal[j] == "":
+                j += 1
+                continue
+            if normal[j] != wanted[k]:
+                break
+            j, k = j + 1, k + 1
+        if k == len(wanted):
+            return words[i]
+    return None
+
+
+def layout_problems(words: list[Word], titles: list[str]) -> list[str]:
+    """What the screenshot lacks of the default layout (empty when it has it all)."""
+    problems = []
+    found = {t: find_title(words, t) for t in titles}
+    problems += [f"view title {t!r} not on screen" for t, w in found.items() if w is None]
+    scene = found.get("3D scene")
+    if scene is not None and scene.left > WIDTH * 0.1:
+        problems.append(f"3D scene title at x = {scene.left}, not at the left edge")
+    for title, word in found.items():
+        if title != "3D scene" and word is not None and word.left < WIDTH * 0.55:
+            problems.append(f"plot {title!r} at x = {word.left}: not beside a large 3D view")
+    if not any(tokens(w.text) == ["simtime"] for w in words if w.top > HEIGHT * 0.9):
+        problems.append("the time panel is not on sim_time")
+    return problems
+
+
+class Browser:
+    """tests/viewer/browser.mjs: one chromium page that takes screenshots on request."""
+
+    def __init__(self, url: str, log: Path):
+        self.log = log.open("w")
+        self.process = subprocess.Popen(
+            ["node", str(VIEWER_DIR / "browser.mjs"), url, str(WIDTH), str(HEIGHT)],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, text=True,
+        )
+        assert self.process.stdout.readline().strip() == "loaded", log.read_text()
+
+    def shot(self, path: Path) -> None:
+        self.process.stdin.write(f"shot {path}\n")
+        self.process.stdin.flush()
+        assert self.process.stdout.readline().strip() == "ok"
+
+    def close(self) -> None:
+        try:
+            self.process.stdin.write("quit\n")
+            self.process.stdin.flush()
+            self.process.wait(timeout=20)
+        except (BrokenPipeError, subprocess.TimeoutExpired):
+            self.process.kill()
+            self.process.wait()
+        self.log.close()
+
+
+def open_in_viewer(rrd: Path, titles: list[str], folder: Path) -> tuple[Path, list[str]]:
+    """Serve `rrd` with `rerun --serve-web`, open it in chromium, and screenshot it until
+    the default layout shows or LOAD_TIMEOUT passes. Returns the last screenshot and what
+    it lacked (empty: the layout was applied)."""
+    web, grpc = free_port(), free_port()
+    server_log = (folder / "rerun.log").open("w")
+    server = subprocess.Popen(
+        [sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1",
+         "--web-viewer-port", str(web), "--port", str(grpc), str(rrd)],
+        stdout=server_log, stderr=subprocess.STDOUT,
+    )
+    browser = None
+    try:
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                urllib.request.urlopen(f"http://127.0.0.1:{web}/", timeout=2).close()
+                break
+            except OSError:
+                assert server.poll() is None, (folder / "rerun.log").read_text()
+                assert time.monotonic() < deadline, "rerun --serve-web did not start"
+                time.sleep(0.5)
+        source = urllib.parse.quote(f"rerun+http://127.0.0.1:{grpc}/proxy", safe="")
+        browser = Browser(f"http://127.0.0.1:{web}/?url={source}&renderer=webgl",
+                          folder / "browser.log")
+        shot = folder / "viewer.png"
+        start = time.monotonic()
+        problems = ["no screenshot taken"]
+        while time.monotonic() - start < LOAD_TIMEOUT:
+            time.sleep(4)
+            browser.shot(shot)
+            problems = layout_problems(ocr_words(shot), titles)
+            if not problems:
+                # One more frame: the plots and the scene settle after the layout.
+                time.sleep(3)
+                browser.shot(shot)
+                problems = layout_problems(ocr_words(shot), titles)
+                if not problems:
+                    break
+        return shot, problems
+    finally:
+        if browser is not None:
+            browser.close()
+        server.terminate()
+        server.wait(timeout=20)
+        server_log.close()
+
+
+@pytest.fixture(scope="module")
+def tools() -> None:
+    missing = missing_tools()
+    if missing:
+        pytest.skip("SKIP real-viewer test: missing " + ", ".join(missing) +
+                    " (.ci/run installs them: apt-get install chromium tesseract-ocr; "
+                    "npm ci --prefix tests/viewer)")
+
+
+@pytest.mark.parametrize("command,args,titles", CASES, ids=[c[0] for c in CASES])
+def test_rerun_web_viewer_opens_the_recording_on_its_default_layout(
+    tools, tmp_path: Path, command: str, args: list[str], titles: list[str]
+) -> None:
+    rrd = tmp_path / f"{command}.rrd"
+    run = subprocess.run(
+        [str(binary(command)), *args, "--rrd", str(rrd), "--mcap", str(tmp_path / "x.mcap")],
+        cwd=tmp_path, capture_output=True, text=True, check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    shot, problems = open_in_viewer(rrd, titles, tmp_path)
+    if os.environ.get("WEBDYN_UPDATE_SCREENSHOTS") == "1":
+        SCREENSHOT_DIR.mkdir(parents=True, exist_ok=True)
+        shutil.copy(shot, SCREENSHOT_DIR / f"{command}.png")
+    words = " ".join(w.text for w in ocr_words(shot))
+    assert not problems, f"{problems}; screenshot {shot}; OCR read: {words}"
+
+
+if __name__ == "__main__":
+    # Check a given file: python3 tests/python/test_viewer.py COMMAND FILE.rrd OUT_FOLDER
+    # (the CASES titles of COMMAND); exit 1 with what is missing if the layout is not on
+    # screen.
+    command, rrd_path, out = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
+    out.mkdir(parents=True, exist_ok=True)
+    (expected,) = [titles for c, _, titles in CASES if c == command]
+    shot, problems = open_in_viewer(rrd_path.resolve(), expected, out)
+    print(f"screenshot: {shot}")
+    print("OCR read:", " ".join(w.text for w in ocr_words(shot)))
+    print("problems:", problems or "none: the default layout is on screen")
+    sys.exit(1 if problems else 0)
