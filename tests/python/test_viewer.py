@@ -114,7 +114,8 @@ def find_title(words: list[Word], title: str) -> Word | None:
             if normal[j] == "":
                 j += 1
                 continue
-            if normal[j] != wanted[k]:
+            # The view's icon can run into the first word ("Mengine"): a suffix will do.
+            if normal[j] != wanted[k] and not (k == 0 and normal[j].endswith(wanted[0])):
                 break
             j, k = j + 1, k + 1
         if k == len(wanted):
