@@ -136,9 +136,15 @@ fn check_as_foxglove_reads_it(bytes: &[u8]) -> BTreeMap<String, usize> {
                     .get_message_by_name(&schema.name)
                     .unwrap_or_else(|| panic!("{} not in its own schema", schema.name))
             });
-            let decoded = prost_reflect::DynamicMessage::decode(descriptor.clone(), message.data.as_ref())
-                .unwrap_or_else(|e| panic!("{}: {e}", channel.topic));
-            assert_eq!(decoded.encode_to_vec(), message.data.as_ref(), "{}", channel.topic);
+            let decoded =
+                prost_reflect::DynamicMessage::decode(descriptor.clone(), message.data.as_ref())
+                    .unwrap_or_else(|e| panic!("{}: {e}", channel.topic));
+            assert_eq!(
+                decoded.encode_to_vec(),
+                message.data.as_ref(),
+                "{}",
+                channel.topic
+            );
         } else {
             assert_eq!(schema.encoding, "jsonschema", "{}", channel.topic);
             assert_eq!(channel.message_encoding, "json", "{}", channel.topic);
@@ -176,7 +182,11 @@ fn whirl_mcap_has_foxglove_schemas_counts_and_time_range_of_the_run() {
         assert_eq!(encoding, schema_encoding);
     }
     for channel in summary.channels.values() {
-        let expected = if channel.topic.ends_with("/state") { "json" } else { "protobuf" };
+        let expected = if channel.topic.ends_with("/state") {
+            "json"
+        } else {
+            "protobuf"
+        };
         assert_eq!(channel.message_encoding, expected, "{}", channel.topic);
     }
     let checked = check_as_foxglove_reads_it(&bytes);
@@ -385,7 +395,10 @@ fn a_non_finite_value_is_left_out_of_its_state_message() {
     let states = messages_on(&bytes, "/ode/state");
     let (_, final_state) = states.last().unwrap();
     assert_eq!(final_state["step"].as_u64().unwrap() as usize, last);
-    assert!(final_state["state"].get("theta_dot").is_none(), "{final_state}");
+    assert!(
+        final_state["state"].get("theta_dot").is_none(),
+        "{final_state}"
+    );
     assert_eq!(
         final_state["state"]["theta"].as_f64().unwrap(),
         trajectory.samples[last].theta
@@ -444,7 +457,10 @@ fn check_layout_against(layout: &serde_json::Value, bytes: &[u8]) {
             assert!(topics.contains_key(topic), "{id}: {value}");
             let messages = messages_on(bytes, topic);
             let (_, last) = messages.last().unwrap();
-            assert!(at_path(last, fields).is_some_and(|v| v.is_number()), "{id}: {value}");
+            assert!(
+                at_path(last, fields).is_some_and(|v| v.is_number()),
+                "{id}: {value}"
+            );
             plotted += 1;
         }
     }
@@ -474,8 +490,12 @@ fn docs_foxglove_layouts_are_those_of_the_default_runs() {
             std::fs::create_dir_all(&docs).unwrap();
             std::fs::write(&file, &text).unwrap();
         }
-        let shipped = std::fs::read_to_string(&file)
-            .unwrap_or_else(|e| panic!("{}: {e} (WEBDYN_UPDATE_LAYOUTS=1 writes it)", file.display()));
+        let shipped = std::fs::read_to_string(&file).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (WEBDYN_UPDATE_LAYOUTS=1 writes it)",
+                file.display()
+            )
+        });
         assert_eq!(
             serde_json::from_str::<serde_json::Value>(&shipped).unwrap(),
             layout,
@@ -487,32 +507,63 @@ fn docs_foxglove_layouts_are_those_of_the_default_runs() {
     let whirl = whirl_scene(20.0);
     let ode = whirl_run(&whirl, whirl.run.rtol);
     let engine = as_engine(ode.clone());
-    let run = RecordedRun { view: &whirl, ode: &ode, engine: Some(&engine) };
+    let run = RecordedRun {
+        view: &whirl,
+        ode: &ode,
+        engine: Some(&engine),
+    };
     let path = dir.path().join("whirl.mcap");
     mcap_rec::write(&path, &run, 50.0).unwrap();
     let scale = whirl.params.pivot_radius + whirl.params.leg_length;
-    check("whirl", &std::fs::read(&path).unwrap(), mcap_rec::foxglove_layout(&run), scale);
+    check(
+        "whirl",
+        &std::fs::read(&path).unwrap(),
+        mcap_rec::foxglove_layout(&run),
+        scale,
+    );
 
     let shake = shake_scene();
     let ode = shake_run(&shake);
     let mut engine = ode.clone();
     engine.solver = Solver::Engine;
-    let run = RecordedRun { view: &shake, ode: &ode, engine: Some(&engine) };
+    let run = RecordedRun {
+        view: &shake,
+        ode: &ode,
+        engine: Some(&engine),
+    };
     let path = dir.path().join("shake.mcap");
     mcap_rec::write(&path, &run, 50.0).unwrap();
     let scale = shake.params.anchor_height;
-    check("shake", &std::fs::read(&path).unwrap(), mcap_rec::foxglove_layout(&run), scale);
+    check(
+        "shake",
+        &std::fs::read(&path).unwrap(),
+        mcap_rec::foxglove_layout(&run),
+        scale,
+    );
 
     let vibrate = vibrate_scene();
     let ode = vibrate_run(&vibrate);
     let mut engine = ode.clone();
     engine.solver = Solver::Engine;
-    let run = RecordedRun { view: &vibrate, ode: &ode, engine: Some(&engine) };
+    let run = RecordedRun {
+        view: &vibrate,
+        ode: &ode,
+        engine: Some(&engine),
+    };
     let path = dir.path().join("vibrate.mcap");
     mcap_rec::write(&path, &run, 50.0).unwrap();
     let webdyn::model::vibrate::Web::Strands(web) = &vibrate.web else {
         panic!("default vibrate web has strands");
     };
-    let scale = web.anchors.iter().map(|a| a[0].hypot(a[1])).fold(0.0, f64::max);
-    check("vibrate", &std::fs::read(&path).unwrap(), mcap_rec::foxglove_layout(&run), scale);
+    let scale = web
+        .anchors
+        .iter()
+        .map(|a| a[0].hypot(a[1]))
+        .fold(0.0, f64::max);
+    check(
+        "vibrate",
+        &std::fs::read(&path).unwrap(),
+        mcap_rec::foxglove_layout(&run),
+        scale,
+    );
 }

@@ -261,7 +261,10 @@ fn blueprint_store_and_its_activation_come_before_the_recording() {
     assert!(matches!(before.first(), Some(LogMsg::SetStoreInfo(_))));
     assert!(before.iter().any(|m| matches!(m, LogMsg::ArrowMsg(..))));
     let Some(LogMsg::BlueprintActivationCommand(activation)) = before.last() else {
-        panic!("the blueprint ends with its activation command: {:?}", before.last());
+        panic!(
+            "the blueprint ends with its activation command: {:?}",
+            before.last()
+        );
     };
     assert!(activation.make_default, "a default blueprint");
     assert_eq!(&activation.blueprint_id, before[0].store_id());

@@ -709,7 +709,13 @@ fn solver_scene(
             t,
             &format!("{solver}/legs"),
             Vec::new(),
-            vec![line(line_primitive::Type::LineList, &points, 0.3 * r, tint(LEG_COLOR), &[])],
+            vec![line(
+                line_primitive::Type::LineList,
+                &points,
+                0.3 * r,
+                tint(LEG_COLOR),
+                &[],
+            )],
         ));
     }
     if !pose.strands.is_empty() {
@@ -730,7 +736,13 @@ fn solver_scene(
             t,
             &format!("{solver}/strands"),
             Vec::new(),
-            vec![line(line_primitive::Type::LineList, &points, 0.2 * r, tint(BODY_COLOR), &colors)],
+            vec![line(
+                line_primitive::Type::LineList,
+                &points,
+                0.2 * r,
+                tint(BODY_COLOR),
+                &colors,
+            )],
         ));
     }
     if let Some(pivot) = pose.pivot {
@@ -746,7 +758,13 @@ fn solver_scene(
             t,
             &format!("{solver}/trail"),
             Vec::new(),
-            vec![line(line_primitive::Type::LineStrip, path, 0.15 * r, tint(TRAIL_COLOR), &[])],
+            vec![line(
+                line_primitive::Type::LineStrip,
+                path,
+                0.15 * r,
+                tint(TRAIL_COLOR),
+                &[],
+            )],
         ));
     }
     SceneUpdate {
@@ -799,7 +817,10 @@ pub fn foxglove_layout<S: Sample>(run: &RecordedRun<S>) -> Value {
     };
     // A sphere of radius r fills a 45° field of view from r / sin 22.5° ≈ 2.6 r.
     let distance = round2(3.0 * radius);
-    let centre: Vec<f64> = centre.iter().map(|&c| round_to(c, distance / 100.0)).collect();
+    let centre: Vec<f64> = centre
+        .iter()
+        .map(|&c| round_to(c, distance / 100.0))
+        .collect();
     let grid = round2(4.0 * radius);
 
     let mut topics = Map::new();
@@ -865,9 +886,10 @@ pub fn foxglove_layout<S: Sample>(run: &RecordedRun<S>) -> Value {
                         format!("/{solver}/state.{}", name.replace('/', ".")),
                         format!("{} ({solver})", name.rsplit('/').next().unwrap_or(name)),
                     ),
-                    PlotLine::PositionError => {
-                        ("/error.position_error".to_string(), "|engine − ODE|".to_string())
-                    }
+                    PlotLine::PositionError => (
+                        "/error.position_error".to_string(),
+                        "|engine − ODE|".to_string(),
+                    ),
                 };
                 json!({
                     "value": value,

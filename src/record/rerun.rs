@@ -20,8 +20,8 @@ use crate::record::AtomicPath;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
 use ::rerun::blueprint::components::PanelState;
 use ::rerun::blueprint::{
-    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
-    TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
+    Spatial3DView, TimePanel, TimeSeriesView, Vertical,
 };
 use ::rerun::external::re_log_types::LogMsg;
 use ::rerun::sink::{FileSink, GrpcSink, LogSink};
@@ -203,7 +203,9 @@ fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
                 PlotLine::Series { solver, name } => format!("/plots/{solver}/{name}"),
                 PlotLine::PositionError => "/plots/error/position".to_string(),
             });
-            TimeSeriesView::new(plot.title).with_contents(contents).into()
+            TimeSeriesView::new(plot.title)
+                .with_contents(contents)
+                .into()
         })
         .collect::<Vec<ContainerLike>>();
     Blueprint::new(
