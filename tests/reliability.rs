@@ -496,3 +496,167 @@ fn echoed_input_is_capped() {
     assert!(stderr2.len() < 4000, "{} bytes of stderr", stderr2.len());
     assert_eq!(files_in(dir.path()), ["s.toml"]);
 }
+
+/// Run a command with a deadline; `None` if it had to be killed.
+fn run_bounded(dir: &Path, name: &str, args: &[&str], limit: Duration) -> Option<Output> {
+    let mut child = bin(name)
+        .args(args)
+        .current_dir(dir)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Some(child.wait_with_output().unwrap())
+}
+
+/// A leg of 1e-308 m makes the pendulum frequency √(g/ℓ) ≈ 3e154 rad/s: the ODE could
+/// never span the run and the engine step is unstable, so both are refused at once
+/// (it used to hang beyond Ctrl-C's reach).
+#[test]
+fn a_vanishing_leg_is_refused_not_a_hang() {
+    let dir = tempfile::tempdir().unwrap();
+    for solver in ["both", "ode", "engine"] {
+        let output = run_bounded(
+            dir.path(),
+            "whirl",
+            &["--leg", "1e-308", "--solver", solver, "--no-record"],
+            Duration::from_secs(20),
+        )
+        .expect("refused within seconds");
+        let stderr = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{solver}: {stderr}");
+        let expected = if solver == "engine" {
+            "ω·dt"
+        } else {
+            "periods"
+        };
+        assert!(stderr.contains(expected), "{solver}: {stderr}");
+    }
+    assert!(files_in(dir.path()).is_empty());
+}
+
+/// The engine step against the stiffest frequency ω (here the drive): ω·dt ≥ 2 is
+/// unstable for Störmer–Verlet and refused, naming a step below 2/ω; a stable but coarse
+/// step warns with the step whose leapfrog frequency error (ω dt)²/24 is 10⁻⁴, and that
+/// step no longer warns.
+#[test]
+fn engine_steps_too_coarse_for_the_scene_are_refused_or_warned() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 1 µm leg: the pendulum frequency √(g/ℓ) ≈ 3130 rad/s is the fastest, and a 1 ms
+    // step puts ω·dt above 2.
+    let omega = (9.8f64 / 1e-6).sqrt();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--leg",
+            "1e-6",
+            "--dt",
+            "1e-3",
+            "--solver",
+            "engine",
+            "--no-record",
+            "--t-end",
+            "0.1",
+        ],
+    );
+    let stderr1 = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{stderr1}");
+    assert!(stderr1.contains("unstable"), "{stderr1}");
+    let limit = 2.0 / omega;
+    assert!(stderr1.contains(&format!("{limit:.3e}")), "{stderr1}");
+
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--omega",
+            "1000",
+            "--solver",
+            "engine",
+            "--no-record",
+            "--t-end",
+            "0.05",
+        ],
+    );
+    let stderr2 = stderr(&output);
+    assert_eq!(output.status.code(), Some(0), "{stderr2}");
+    assert!(stderr2.contains("warning"), "{stderr2}");
+    let good = (24.0f64 * 1e-4).sqrt() / 1000.0;
+    let suggested = format!("{good:.2e}");
+    assert!(stderr2.contains(&format!("--dt {suggested}")), "{stderr2}");
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &[
+            "--omega",
+            "1000",
+            "--solver",
+            "engine",
+            "--no-record",
+            "--t-end",
+            "0.05",
+            "--dt",
+            &suggested,
+        ],
+    );
+    let stderr3 = stderr(&output);
+    assert_eq!(output.status.code(), Some(0), "{stderr3}");
+    assert!(!stderr3.contains("warning"), "{stderr3}");
+}
+
+/// `--t-end 1e7 --sample-dt 1e6` is 4·10¹⁰ engine steps at the default step: refused up
+/// front with the count named (it used to be accepted and run for days).
+#[test]
+fn unbounded_engine_work_is_refused_with_its_cost() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = run_in(
+        dir.path(),
+        "whirl",
+        &["--t-end", "1e7", "--sample-dt", "1e6", "--solver", "engine"],
+    );
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("engine steps"), "{stderr}");
+    assert!(files_in(dir.path()).is_empty());
+}
+
+/// The continuum web's energy quadrature at an unreachable absolute tolerance (an
+/// infinite web stretched ×2, a natural length of 1000.5 m) finishes: the tolerance is
+/// relative where the absolute one is below rounding, and the work is bounded.
+#[test]
+fn continuum_quadrature_cannot_hang() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("c.toml"),
+        "[run]\nt_end = 0.05\n[vibrate]\nweb = \"continuum\"\nnatural_length = 1000.5\n",
+    )
+    .unwrap();
+    let cases: [&[&str]; 2] = [
+        &[
+            "--strings",
+            "inf",
+            "--stretch",
+            "2",
+            "--t-end",
+            "0.05",
+            "--no-record",
+        ],
+        &["--scene", "c.toml", "--no-record"],
+    ];
+    for args in cases {
+        let output = run_bounded(dir.path(), "vibrate", args, Duration::from_secs(30))
+            .unwrap_or_else(|| panic!("{args:?} still running after 30 s"));
+        let code = output.status.code();
+        assert!(matches!(code, Some(0..=2)), "{args:?}: {code:?}");
+        assert!(!stderr(&output).contains("panicked"));
+    }
+}

@@ -210,7 +210,11 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
     if let (SolverChoice::Engine, Some(why)) = (args.solver, unavailable) {
         return Err(CliError::BadInput(format!("--solver engine: {why}")));
     }
+    let warning = motion::check_work(scene, args.solver).map_err(CliError::BadInput)?;
     args.check_outputs(scene)?;
+    if let Some(warning) = warning {
+        eprintln!("{}: {warning}", M::COMMAND);
+    }
     let mut runs = motion::run(scene, args.solver);
     for outcome in runs.ode.iter_mut().chain(runs.engine.iter_mut()) {
         stop_at_non_finite(&mut outcome.trajectory);

@@ -164,6 +164,12 @@ impl ContinuumWeb {
         2.0 * self.stiffness * (PI - self.natural_length / (2.0 * self.hoop_radius()))
     }
 
+    /// Angular frequency of small radial oscillations, rad/s: 2π × [`Self::radial_frequency`]
+    /// (what a run's length is checked against, docs/reliability.md).
+    pub fn fastest_frequency(&self) -> f64 {
+        std::f64::consts::TAU * self.radial_frequency()
+    }
+
     /// Eq. (37): A = κ/m, 1/s².
     pub fn small_r_rate(&self) -> f64 {
         self.small_r_stiffness() / self.mass
@@ -177,14 +183,36 @@ impl ContinuumWeb {
     }
 }
 
-/// Adaptive Simpson quadrature of `f` over [a, b] to absolute tolerance `tol`.
+/// Adaptive Simpson quadrature of `f` over [a, b] to absolute tolerance `tol`, or to the
+/// rounding level of the integral where `tol` is below it.
+///
+/// Bounded work: a panel is accepted once its Richardson correction is within `tol` or
+/// within [`RELATIVE_FLOOR`] of the panel's own magnitude (no f64 sum can do better, and
+/// an absolute 1e-16 on an integral of order 10⁶ could never be met), when it is not
+/// finite, or at [`MAX_DEPTH`] halvings; after [`MAX_EVALUATIONS`] evaluations every
+/// remaining panel is accepted as it is; and a Ctrl-C/SIGTERM ([`crate::interrupt`])
+/// ends the refinement the same way.
 pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
     if b <= a {
         return 0.0;
     }
     let (fa, fm, fb) = (f(a), f(0.5 * (a + b)), f(b));
-    simpson_panel(f, Panel { a, b, fa, fm, fb }, tol, 40)
+    let mut budget = MAX_EVALUATIONS;
+    simpson_panel(f, Panel { a, b, fa, fm, fb }, tol, MAX_DEPTH, &mut budget)
 }
+
+/// Relative accuracy below which [`adaptive_simpson`] does not refine: a few ulps
+/// (8 ε ≈ 1.8e-15), the rounding of a five-point Simpson sum.
+pub const RELATIVE_FLOOR: f64 = 8.0 * f64::EPSILON;
+
+/// Most halvings of a panel in [`adaptive_simpson`]: 2⁻³⁰ of the interval is below the
+/// spacing of f64 near π for the widest interval used, [0, π].
+pub const MAX_DEPTH: u32 = 30;
+
+/// Most integrand evaluations of one [`adaptive_simpson`] call (≈ 0.1 s): the smooth
+/// integrands here converge in ~10³; only an integrand the tolerance cannot be met for
+/// (a kink at 1e-16, overflow) comes near it.
+pub const MAX_EVALUATIONS: usize = 1 << 20;
 
 /// An interval with its end and mid values, for [`adaptive_simpson`].
 #[derive(Clone, Copy)]
@@ -202,7 +230,13 @@ impl Panel {
     }
 }
 
-fn simpson_panel(f: &dyn Fn(f64) -> f64, p: Panel, tol: f64, depth: u32) -> f64 {
+fn simpson_panel(
+    f: &dyn Fn(f64) -> f64,
+    p: Panel,
+    tol: f64,
+    depth: u32,
+    budget: &mut usize,
+) -> f64 {
     let m = 0.5 * (p.a + p.b);
     let left = Panel {
         a: p.a,
@@ -220,11 +254,19 @@ fn simpson_panel(f: &dyn Fn(f64) -> f64, p: Panel, tol: f64, depth: u32) -> f64 
     };
     let (l, r) = (left.simpson(), right.simpson());
     let delta = l + r - p.simpson();
+    *budget = budget.saturating_sub(2);
+    let floor = RELATIVE_FLOOR * (l.abs() + r.abs());
     // Richardson: the two halves are 16× more accurate than the whole.
-    if depth == 0 || delta.abs() <= 15.0 * tol {
+    if depth == 0
+        || !delta.is_finite()
+        || delta.abs() <= 15.0 * tol.max(floor)
+        || *budget == 0
+        || crate::interrupt::requested()
+    {
         return l + r + delta / 15.0;
     }
-    simpson_panel(f, left, 0.5 * tol, depth - 1) + simpson_panel(f, right, 0.5 * tol, depth - 1)
+    simpson_panel(f, left, 0.5 * tol, depth - 1, budget)
+        + simpson_panel(f, right, 0.5 * tol, depth - 1, budget)
 }
 
 /// Which written form of the appendix's integral I (the last term of eq. 23) to evaluate.
@@ -287,5 +329,49 @@ impl ContinuumWeb {
                 - 2.0 * b * theta.sin() / (a - b * theta.cos()).sqrt()
         };
         (first(to) - first(from), second(to) - second(from))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    /// ∫₀^π A sin θ dθ = 2A. At A = 10⁶ an absolute tolerance of 1e-16 is 10⁻²² relative,
+    /// unreachable in f64: the relative floor accepts the rounding-level answer after a
+    /// bounded number of evaluations instead of refining to depth 40 (2⁴⁰ evaluations).
+    #[test]
+    fn unreachable_tolerance_ends_at_rounding_level() {
+        let calls = Cell::new(0usize);
+        let a = 1e6;
+        let f = |t: f64| {
+            calls.set(calls.get() + 1);
+            a * t.sin()
+        };
+        let value = adaptive_simpson(&f, 0.0, PI, 1e-16);
+        assert!((value - 2.0 * a).abs() <= 1e-9 * 2.0 * a, "{value}");
+        assert!(calls.get() <= MAX_EVALUATIONS + 3, "{} calls", calls.get());
+    }
+
+    /// A non-finite integrand ends at once with a non-finite value (no refinement can
+    /// make NaN converge), and a kinked one stays within the evaluation budget.
+    #[test]
+    fn non_finite_and_kinked_integrands_end() {
+        let calls = Cell::new(0usize);
+        let nan = |_: f64| {
+            calls.set(calls.get() + 1);
+            f64::NAN
+        };
+        assert!(adaptive_simpson(&nan, 0.0, 1.0, 1e-16).is_nan());
+        assert!(calls.get() < 10, "{} calls", calls.get());
+        calls.set(0);
+        let kink = |t: f64| {
+            calls.set(calls.get() + 1);
+            (t - 1.0 / 3.0).max(0.0).powi(2) * 1e300
+        };
+        let value = adaptive_simpson(&kink, 0.0, 1.0, 1e-16);
+        let exact = 1e300 * (2.0f64 / 3.0).powi(3) / 3.0;
+        assert!((value - exact).abs() <= 1e-9 * exact, "{value} vs {exact}");
+        assert!(calls.get() <= MAX_EVALUATIONS + 3);
     }
 }

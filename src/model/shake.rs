@@ -121,6 +121,15 @@ impl ShakeParams {
         self.damping / (2.0 * self.mass * omega)
     }
 
+    /// The faster of the two postures' small-amplitude angular frequencies, rad/s (what the
+    /// engine's step and the ODE's run length are checked against, docs/reliability.md).
+    pub fn fastest_frequency(&self) -> f64 {
+        std::f64::consts::TAU
+            * self
+                .small_amplitude_frequency(self.phi_plus)
+                .max(self.small_amplitude_frequency(self.phi_minus))
+    }
+
     /// Small-amplitude frequency about x = h sin φ, Hz, from linearising eq. (9) exactly:
     /// f = (1/2π) √(2k(1 − ℓ₀/(z₀ − h cos φ))/m). Eq. (24) is its limit h → 0
     /// (docs/paper-notes.md).

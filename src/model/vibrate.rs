@@ -21,6 +21,12 @@ pub struct StrandWeb {
 }
 
 impl StrandWeb {
+    /// Upper bound on the web's small-oscillation angular frequencies, rad/s:
+    /// √(Σk/m) ([`super::strand_frequency_bound`]).
+    pub fn fastest_frequency(&self) -> f64 {
+        super::strand_frequency_bound(self.mass, &self.stiffness)
+    }
+
     /// Eq. (35): three strands at (ℓ₀ + a)(±√3/2, −½) and (ℓ₀ + a)(0, 1) — the regular
     /// 3-gon of [`StrandWeb::regular`] — with eq. (36)'s parameters.
     pub fn paper() -> Self {

@@ -136,6 +136,12 @@ impl Web3dLinear {
 }
 
 impl Web3dParams {
+    /// Upper bound on the strands' small-oscillation angular frequencies, rad/s:
+    /// √(Σk/m) ([`super::strand_frequency_bound`]).
+    pub fn fastest_frequency(&self) -> f64 {
+        super::strand_frequency_bound(self.mass, &self.stiffness)
+    }
+
     /// A regular N-gon of anchors at radius ℓ₀ + a in the plane z = 0 — exactly the points
     /// of [`StrandWeb::regular`] (eq. 35 for N = 3) — with equal stiffness, no gravity and
     /// no damping.

@@ -26,6 +26,15 @@ pub struct WhirlParams {
 }
 
 impl WhirlParams {
+    /// The fastest linear angular frequency of the whirl, rad/s: the larger of the drive
+    /// ω and the hanging pendulum's small-swing frequency √(g/ℓ) — the rates the engine's
+    /// step must resolve (Störmer–Verlet bound ω·dt < 2, [`super::VERLET_STABILITY_LIMIT`]).
+    pub fn fastest_frequency(&self) -> f64 {
+        self.omega
+            .abs()
+            .max((self.gravity.abs() / self.leg_length).sqrt())
+    }
+
     /// Eq. (34) with the given ω.
     pub fn paper(omega: f64) -> Self {
         use super::paper;

@@ -57,6 +57,12 @@ pub trait Motion: View<Self::Sample> + Sized + Sync {
     /// What the first integral of [`Motion::first_integral_drift`] is, with its unit.
     const FIRST_INTEGRAL: &'static str;
 
+    /// The fastest angular frequency of the scene's linear motion, rad/s, if the model
+    /// gives one: what the engine's step must resolve ([`check_work`]).
+    fn fastest_frequency(&self) -> Option<f64> {
+        None
+    }
+
     /// Load the scene (`file` = None: the motion's default figure of the paper) and apply
     /// the flags in `overrides`.
     fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError>;
@@ -131,4 +137,77 @@ pub fn run<M: Motion>(scene: &M, solvers: SolverChoice) -> Runs<M::Sample> {
         || engine_runs.then(|| scene.run_engine(&scene.engine_settings())),
     );
     Runs { ode, engine }
+}
+
+/// Most engine steps a run may ask for: 10⁹ steps are ≈ 1 hour of rapier stepping on these
+/// machines (a whirl step is a few µs), far beyond any figure of the paper (≤ 10⁵ steps).
+pub const MAX_ENGINE_STEPS: f64 = 1e9;
+
+/// Most oscillation periods of the fastest frequency an ODE run may span: the adaptive
+/// solver takes tens of steps per period at the default tolerances, so 10⁷ periods are
+/// already ~10⁸ steps (minutes); the paper's runs span < 10³.
+pub const MAX_PERIODS: f64 = 1e7;
+
+/// Leapfrog relative frequency error above which a warning is printed with the step that
+/// would keep it at this level: 10⁻⁴, about the engine-vs-ODE agreement the default
+/// steps reach in docs/validation.md.
+pub const WARN_FREQUENCY_ERROR: f64 = 1e-4;
+
+/// Refuse, before anything runs, a scene whose cost is unbounded for the chosen solvers
+/// or whose engine step is unstable; return a warning when the step is stable but too
+/// coarse for the fastest frequency. `Err` is the message of a bad input (exit 2).
+pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<String>, String> {
+    let run = scene.run_settings();
+    let omega = scene.fastest_frequency().filter(|w| *w > 0.0);
+    if let Some(w) = omega
+        && solvers.runs_ode()
+    {
+        let periods = w * run.t_end / std::f64::consts::TAU;
+        if !(periods <= MAX_PERIODS) {
+            return Err(format!(
+                "run.t_end = {} s spans {periods:.3e} periods of the fastest frequency \
+                 ω = {w:.4e} rad/s; at most {MAX_PERIODS:e} (the ODE solver would not finish): \
+                 shorten t_end or check the parameters",
+                run.t_end
+            ));
+        }
+    }
+    if !solvers.runs_engine() || scene.engine_unavailable().is_some() {
+        return Ok(None);
+    }
+    let settings = scene.engine_settings();
+    let dt = settings.effective_dt(run.sample_dt);
+    let steps = run.t_end / dt;
+    if !(steps <= MAX_ENGINE_STEPS) {
+        return Err(format!(
+            "run.t_end / engine step = {} s / {dt:e} s = {steps:.3e} engine steps; at most \
+             {MAX_ENGINE_STEPS:e} (≈ an hour of stepping): shorten t_end or use --solver ode",
+            run.t_end
+        ));
+    }
+    let Some(w) = omega else {
+        return Ok(None);
+    };
+    let limit = crate::model::VERLET_STABILITY_LIMIT;
+    if w * dt >= limit {
+        return Err(format!(
+            "engine step {dt:e} s: ω·dt = {:.3} ≥ {limit} for the fastest frequency ω = {w:.4e} \
+             rad/s, where the engine's Störmer–Verlet step is unstable; use --dt below \
+             {:.3e} s (docs/reliability.md)",
+            w * dt,
+            limit / w
+        ));
+    }
+    let error = crate::model::verlet_frequency_error(w, dt);
+    if error > WARN_FREQUENCY_ERROR {
+        // (ω dt)²/24 = e gives the step of error e.
+        let good = (24.0 * WARN_FREQUENCY_ERROR).sqrt() / w;
+        return Ok(Some(format!(
+            "warning: engine step {dt:e} s is coarse for the fastest frequency ω = {w:.4e} rad/s \
+             (ω·dt = {:.3}, frequency error {error:.1e}); --dt {good:.2e} keeps it at \
+             {WARN_FREQUENCY_ERROR:e}",
+            w * dt
+        )));
+    }
+    Ok(None)
 }

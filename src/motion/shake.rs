@@ -24,6 +24,9 @@ impl Motion for ShakeScene {
     fn run_settings(&self) -> &RunSettings {
         &self.run
     }
+    fn fastest_frequency(&self) -> Option<f64> {
+        Some(self.params.fastest_frequency())
+    }
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<ShakeSample> {
         shake::solve_outcome(&self.params, &self.initial, self.run.t_end, settings)
     }

@@ -37,6 +37,12 @@ impl Motion for VibrateScene {
     }
     /// The strand web on the engine. Callers check [`Motion::engine_unavailable`] first;
     /// the continuum web has no engine form, and gives an empty failed run.
+    fn fastest_frequency(&self) -> Option<f64> {
+        match &self.web {
+            Web::Strands(web) => Some(web.fastest_frequency()),
+            Web::Continuum(web) => Some(web.fastest_frequency()),
+        }
+    }
     fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<VibrateSample> {
         match &self.web {
             Web::Strands(web) => engine::vibrate::run(

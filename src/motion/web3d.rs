@@ -25,6 +25,9 @@ impl Motion for Web3dScene {
     fn run_settings(&self) -> &RunSettings {
         &self.run
     }
+    fn fastest_frequency(&self) -> Option<f64> {
+        Some(self.params.fastest_frequency())
+    }
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<Web3dSample> {
         web3d::solve_outcome(&self.params, &self.initial, self.run.t_end, settings)
     }

@@ -24,6 +24,9 @@ impl Motion for WhirlScene {
     fn run_settings(&self) -> &RunSettings {
         &self.run
     }
+    fn fastest_frequency(&self) -> Option<f64> {
+        Some(self.params.fastest_frequency())
+    }
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<WhirlSample> {
         whirl::solve_outcome(
             &self.params,
