@@ -163,7 +163,7 @@ pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<
         && solvers.runs_ode()
     {
         let periods = w * run.t_end / std::f64::consts::TAU;
-        if !(periods <= MAX_PERIODS) {
+        if periods.is_nan() || periods > MAX_PERIODS {
             return Err(format!(
                 "run.t_end = {} s spans {periods:.3e} periods of the fastest frequency \
                  ω = {w:.4e} rad/s; at most {MAX_PERIODS:e} (the ODE solver would not finish): \
@@ -178,7 +178,7 @@ pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<
     let settings = scene.engine_settings();
     let dt = settings.effective_dt(run.sample_dt);
     let steps = run.t_end / dt;
-    if !(steps <= MAX_ENGINE_STEPS) {
+    if steps.is_nan() || steps > MAX_ENGINE_STEPS {
         return Err(format!(
             "run.t_end / engine step = {} s / {dt:e} s = {steps:.3e} engine steps; at most \
              {MAX_ENGINE_STEPS:e} (≈ an hour of stepping): shorten t_end or use --solver ode",
