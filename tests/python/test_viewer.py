@@ -50,6 +50,8 @@ CASES = [
                    "engine vs ODE position error (m)"]),
     ("vibrate", [], ["3D scene", "engine state", "energy (ode, engine)",
                      "engine tension (N)", "engine vs ODE position error (m)"]),
+    ("web3d", ["--t-end", "0.5"], ["3D scene", "engine state", "energy (ode, engine)",
+                                   "engine tension (N)", "engine vs ODE position error (m)"]),
 ]
 
 
