@@ -20,6 +20,7 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -178,6 +179,9 @@ def open_in_viewer(rrd: Path, titles: list[str], folder: Path) -> tuple[Path, li
         [sys.executable, "-m", "rerun", "--serve-web", "--bind", "127.0.0.1",
          "--web-viewer-port", str(web), "--port", str(grpc), str(rrd)],
         stdout=server_log, stderr=subprocess.STDOUT,
+        # `python -m rerun` runs the viewer binary as a child: give the pair a process
+        # group of its own, so stopping the server stops both (else the binary lives on).
+        start_new_session=True,
     )
     browser = None
     try:
@@ -211,8 +215,12 @@ def open_in_viewer(rrd: Path, titles: list[str], folder: Path) -> tuple[Path, li
     finally:
         if browser is not None:
             browser.close()
-        server.terminate()
-        server.wait(timeout=20)
+        try:
+            os.killpg(server.pid, signal.SIGTERM)
+            server.wait(timeout=20)
+        except (ProcessLookupError, subprocess.TimeoutExpired):
+            os.killpg(server.pid, signal.SIGKILL)
+            server.wait(timeout=20)
         server_log.close()
 
 
