@@ -125,6 +125,29 @@ pub fn orbit_class(x: &[f64], y: &[f64], vx: &[f64], vy: &[f64]) -> (OrbitClass,
     )
 }
 
+/// Principal axis and anisotropy of a planar path's positions (x, y): the angle of the
+/// major axis of their covariance from the vertical (y), rad, and 1 − λ_min/λ_max of its
+/// eigenvalues (0 for a round cloud, 1 for a straight line): does an orbit have a preferred
+/// direction (§4's stabilimentum)?
+pub fn principal_axis(x: &[f64], y: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxx += (a - mx) * (a - mx);
+        syy += (b - my) * (b - my);
+        sxy += (a - mx) * (b - my);
+    }
+    let angle_from_x = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let mean = 0.5 * (sxx + syy);
+    let spread = (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
+    let (major, minor) = (mean + spread, (mean - spread).max(0.0));
+    (
+        std::f64::consts::FRAC_PI_2 - angle_from_x,
+        1.0 - minor / major,
+    )
+}
+
 /// Largest |I(t) − I(0)| of a first integral along a run, in its own units.
 pub fn drift(values: &[f64]) -> f64 {
     let Some(first) = values.first() else {

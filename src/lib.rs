@@ -20,4 +20,5 @@ pub mod outcome;
 pub mod record;
 pub mod report;
 pub mod scene;
+pub mod sweep;
 pub mod trajectory;

@@ -214,6 +214,19 @@ struct RawVibrate {
     anchors: Option<Vec<Vec<f64>>>,
     strand_stiffness: Option<Vec<f64>>,
     initial: Option<Vec<f64>>,
+    start: Option<RawStart>,
+}
+
+/// A vibrate start in polar form (`[vibrate] start = { radius, angle_deg, speed }`): at
+/// distance `radius` (m) from the centre, at `angle_deg` from the x axis (counter-clockwise),
+/// moving with tangential speed `speed` (m/s, counter-clockwise positive). The form of the
+/// orbit sweeps' starts: rings of starts at rest or with an impetus (§4).
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStart {
+    radius: Option<f64>,
+    angle_deg: Option<f64>,
+    speed: Option<f64>,
 }
 
 /// The kind of web of a vibrate scene (`[vibrate] web`).
@@ -472,13 +485,17 @@ fn is_plain_name(name: &str) -> bool {
     !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
 }
 
-/// Read and parse a scene file, refusing a scene written for another command.
-fn read(file: Option<&Path>, motion: Motion) -> Result<RawScene, SceneError> {
+/// Read and parse a scene file — or `text`, the scene's contents given directly (a sweep's
+/// point, [`crate::sweep`]), with `file` naming it in errors — refusing a scene written for
+/// another command.
+fn read(file: Option<&Path>, text: Option<&str>, motion: Motion) -> Result<RawScene, SceneError> {
     let Some(path) = file else {
         return Ok(RawScene::default());
     };
-    let text = read_limited(path)?;
-    let raw = parse(path, &text)?;
+    let raw = match text {
+        Some(text) => parse(path, text)?,
+        None => parse(path, &read_limited(path)?)?,
+    };
     let origin = path.display().to_string();
     if let Some(name) = &raw.name
         && !is_plain_name(name)
@@ -588,7 +605,24 @@ fn run_settings(
 
 /// Load a shake scene (`file` = None: Figure 2's pumping case) and apply `overrides`.
 pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeScene, SceneError> {
-    let raw = read(file, Motion::Shake)?;
+    load_shake_from(file, None, overrides)
+}
+
+/// [`load_shake`] from the scene's text, `origin` naming it in errors.
+pub fn load_shake_text(
+    origin: &Path,
+    text: &str,
+    overrides: &Overrides,
+) -> Result<ShakeScene, SceneError> {
+    load_shake_from(Some(origin), Some(text), overrides)
+}
+
+fn load_shake_from(
+    file: Option<&Path>,
+    text: Option<&str>,
+    overrides: &Overrides,
+) -> Result<ShakeScene, SceneError> {
+    let raw = read(file, text, Motion::Shake)?;
     let c = Checker { file, overrides };
     let paper = ShakeParams::paper();
     let s = raw.shake.clone().unwrap_or_default();
@@ -688,7 +722,24 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
 /// Load a whirl scene (`file` = None: eq. (34), ω = 9, Figure 4a/4b's initial condition,
 /// 20 s) and apply `overrides`.
 pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlScene, SceneError> {
-    let raw = read(file, Motion::Whirl)?;
+    load_whirl_from(file, None, overrides)
+}
+
+/// [`load_whirl`] from the scene's text, `origin` naming it in errors.
+pub fn load_whirl_text(
+    origin: &Path,
+    text: &str,
+    overrides: &Overrides,
+) -> Result<WhirlScene, SceneError> {
+    load_whirl_from(Some(origin), Some(text), overrides)
+}
+
+fn load_whirl_from(
+    file: Option<&Path>,
+    text: Option<&str>,
+    overrides: &Overrides,
+) -> Result<WhirlScene, SceneError> {
+    let raw = read(file, text, Motion::Whirl)?;
     let c = Checker { file, overrides };
     let w = raw.whirl.clone().unwrap_or_default();
     let paper = WhirlParams::paper(paper::FIGURE_4B_OMEGA);
@@ -752,7 +803,24 @@ pub fn load_vibrate(
     file: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<VibrateScene, SceneError> {
-    let raw = read(file, Motion::Vibrate)?;
+    load_vibrate_from(file, None, overrides)
+}
+
+/// [`load_vibrate`] from the scene's text, `origin` naming it in errors.
+pub fn load_vibrate_text(
+    origin: &Path,
+    text: &str,
+    overrides: &Overrides,
+) -> Result<VibrateScene, SceneError> {
+    load_vibrate_from(Some(origin), Some(text), overrides)
+}
+
+fn load_vibrate_from(
+    file: Option<&Path>,
+    text: Option<&str>,
+    overrides: &Overrides,
+) -> Result<VibrateScene, SceneError> {
+    let raw = read(file, text, Motion::Vibrate)?;
     let c = Checker { file, overrides };
     let v = raw.vibrate.clone().unwrap_or_default();
     let paper = StrandWeb::paper();
@@ -797,7 +865,7 @@ pub fn load_vibrate(
         (
             "vibrate.strand_stiffness",
             v.strand_stiffness.is_some(),
-            [WebKind::Points, WebKind::Points],
+            [WebKind::Points, WebKind::Regular],
         ),
         (
             "vibrate.stretch",
@@ -834,13 +902,16 @@ pub fn load_vibrate(
                 })
             } else {
                 let strings = strand_count(&c, "vibrate.strings", v.strings)?;
-                Web::Strands(StrandWeb::regular(
+                let mut web = StrandWeb::regular(strings, mass, stiffness, natural_length, stretch);
+                // Strands of unequal stiffness on the regular web: a stabilimentum (§4).
+                web.stiffness = stiffness_list(
+                    &c,
+                    "vibrate.strand_stiffness",
+                    v.strand_stiffness.clone(),
                     strings,
-                    mass,
                     stiffness,
-                    natural_length,
-                    stretch,
-                ))
+                )?;
+                Web::Strands(web)
             }
         }
         WebKind::Points => {
@@ -867,18 +938,33 @@ pub fn load_vibrate(
             })
         }
     };
-    let f = VibrateInitial::figure_5a();
-    let ic = c.list(
-        "vibrate.initial",
-        v.initial,
-        &[f.x, f.vx, f.y, f.vy],
-        "x, vx, y, vy",
-    )?;
-    let initial = VibrateInitial {
-        x: ic[0],
-        vx: ic[1],
-        y: ic[2],
-        vy: ic[3],
+    let initial = match (&v.start, c.overrides.flag("vibrate.initial")) {
+        (Some(start), None) => {
+            if v.initial.is_some() {
+                return Err(c.error(
+                    "vibrate.start",
+                    "give the start either as initial = [x, vx, y, vy] or as start = \
+                     { radius, angle_deg, speed }, not both"
+                        .into(),
+                ));
+            }
+            polar_start(&c, start)?
+        }
+        _ => {
+            let f = VibrateInitial::figure_5a();
+            let ic = c.list(
+                "vibrate.initial",
+                v.initial,
+                &[f.x, f.vx, f.y, f.vy],
+                "x, vx, y, vy",
+            )?;
+            VibrateInitial {
+                x: ic[0],
+                vx: ic[1],
+                y: ic[2],
+                vy: ic[3],
+            }
+        }
     };
     if let Web::Continuum(w) = &web
         && initial.x.hypot(initial.y) >= w.hoop_radius()
@@ -958,6 +1044,40 @@ fn anchor_list<const D: usize>(
 
 /// Per-strand stiffness, N/m: the list (one finite positive value per anchor), else
 /// `default` for every strand.
+/// The Cartesian start of a polar `[vibrate] start` ([`RawStart`]).
+fn polar_start(c: &Checker, start: &RawStart) -> Result<VibrateInitial, SceneError> {
+    let radius = c.number(
+        "vibrate.start.radius",
+        start.radius,
+        0.0,
+        "[0, ∞) m",
+        |v| v >= 0.0,
+    )?;
+    let angle = c
+        .number(
+            "vibrate.start.angle_deg",
+            start.angle_deg,
+            0.0,
+            "(-∞, ∞) degrees",
+            |_| true,
+        )?
+        .to_radians();
+    let speed = c.number(
+        "vibrate.start.speed",
+        start.speed,
+        0.0,
+        "(-∞, ∞) m/s",
+        |_| true,
+    )?;
+    let (sin, cos) = angle.sin_cos();
+    Ok(VibrateInitial {
+        x: radius * cos,
+        vx: -speed * sin,
+        y: radius * sin,
+        vy: speed * cos,
+    })
+}
+
 fn stiffness_list(
     c: &Checker,
     key: &str,
@@ -972,7 +1092,7 @@ fn stiffness_list(
         }
         Some(list) => Err(c.error(
             key,
-            format!("expected {count} finite numbers in (0, ∞) N/m, one per anchor; got {list:?}"),
+            format!("expected {count} finite numbers in (0, ∞) N/m, one per strand; got {list:?}"),
         )),
     }
 }
@@ -981,7 +1101,24 @@ fn stiffness_list(
 /// into 3D with §3.1's legs and pumping strategy, started with Figure 5a's in-plane
 /// displacement and §3.1's 1 mm out of the plane, 1 s) and apply `overrides`.
 pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dScene, SceneError> {
-    let raw = read(file, Motion::Web3d)?;
+    load_web3d_from(file, None, overrides)
+}
+
+/// [`load_web3d`] from the scene's text, `origin` naming it in errors.
+pub fn load_web3d_text(
+    origin: &Path,
+    text: &str,
+    overrides: &Overrides,
+) -> Result<Web3dScene, SceneError> {
+    load_web3d_from(Some(origin), Some(text), overrides)
+}
+
+fn load_web3d_from(
+    file: Option<&Path>,
+    text: Option<&str>,
+    overrides: &Overrides,
+) -> Result<Web3dScene, SceneError> {
+    let raw = read(file, text, Motion::Web3d)?;
     let c = Checker { file, overrides };
     let w = raw.web3d.clone().unwrap_or_default();
     let paper = Web3dParams::paper();

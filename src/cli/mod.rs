@@ -5,6 +5,7 @@
 //! failed after writing what it had).
 
 pub mod shake;
+pub mod sweep;
 pub mod vibrate;
 pub mod web3d;
 pub mod whirl;

@@ -117,6 +117,39 @@ impl StrandWeb {
         0.5 * self.mass * (vx * vx + vy * vy) + self.potential(x, y)
     }
 
+    /// The stiffness matrix of the web at the centre, N/m, as (K_xx, K_xy, K_yy): strand j
+    /// contributes k_j r̂r̂ᵀ + (T_j/L_j)(I − r̂r̂ᵀ) — its spring along the strand and its
+    /// tension across it (the linearisation behind eq. 16; a slack strand contributes
+    /// nothing).
+    pub fn centre_stiffness(&self) -> [f64; 3] {
+        let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
+        for (j, &[zx, zy]) in self.anchors.iter().enumerate() {
+            let length = zx.hypot(zy);
+            if length <= self.natural_length {
+                continue;
+            }
+            let (ux, uy) = (zx / length, zy / length);
+            let k = self.stiffness[j];
+            let tension_over_length = k * (length - self.natural_length) / length;
+            kxx += k * ux * ux + tension_over_length * (1.0 - ux * ux);
+            kxy += (k - tension_over_length) * ux * uy;
+            kyy += k * uy * uy + tension_over_length * (1.0 - uy * uy);
+        }
+        [kxx, kxy, kyy]
+    }
+
+    /// Linear frequencies along x and along y (the vertical) about the centre, Hz:
+    /// √(K_xx/m)/2π and √(K_yy/m)/2π of [`StrandWeb::centre_stiffness`] — the normal
+    /// modes' frequencies when the web is symmetric about its axes (for a regular N-gon,
+    /// N ≥ 3, both are eq. 16's).
+    pub fn axis_frequencies(&self) -> [f64; 2] {
+        let [kxx, _, kyy] = self.centre_stiffness();
+        [
+            (kxx / self.mass).max(0.0).sqrt() / TAU,
+            (kyy / self.mass).max(0.0).sqrt() / TAU,
+        ]
+    }
+
     /// Eq. (16): small-oscillation frequency about the centre of a regular N-gon (N ≥ 3,
     /// equal stiffness k, pre-stretch a), Hz: (1/2π) √((Nk/2m)(1 + a/(ℓ₀ + a))).
     pub fn regular_frequency(

@@ -9,6 +9,7 @@
 //! [`crate::engine::driver`]), its scene table in [`crate::scene`], its [`View`] in
 //! [`crate::record::view`], one file here implementing [`Motion`], and a thin binary.
 
+pub mod measure;
 pub mod shake;
 pub mod vibrate;
 pub mod web3d;
@@ -63,9 +64,17 @@ pub trait Motion: View<Self::Sample> + Sized + Sync {
         None
     }
 
+    /// What a sweep can measure on this motion's runs, beyond [`measure::COMMON`].
+    const MEASURES: &'static [measure::MeasureInfo];
+
     /// Load the scene (`file` = None: the motion's default figure of the paper) and apply
     /// the flags in `overrides`.
     fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError>;
+    /// Load the scene from its text (a sweep's point), `origin` naming it in errors.
+    fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError>;
+    /// Measure `name`, one of [`Motion::MEASURES`], on `runs`
+    /// ([`measure::Measure::Missing`] where the run does not define it).
+    fn measure(&self, name: &str, runs: &Runs<Self::Sample>) -> measure::Measure;
     /// Time span, sampling, tolerances and engine step of the scene.
     fn run_settings(&self) -> &RunSettings;
     /// Integrate the reduced ODEs with `settings`.

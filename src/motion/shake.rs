@@ -1,7 +1,8 @@
 //! The shake (§2.2, §3.1, Figure 2) as a [`Motion`]: the web flexed out of its plane,
 //! pumped like a swing or damped to a halt.
 
-use super::Motion;
+use super::measure::{Measure, MeasureInfo, Needs};
+use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
 use crate::model::shake;
@@ -18,8 +19,136 @@ impl Motion for ShakeScene {
     const ENGINE_DT: f64 = engine::defaults::SHAKE_DT;
     const FIRST_INTEGRAL: &'static str = "(energy (10) within swings, relative)";
 
+    const MEASURES: &'static [MeasureInfo] = &[
+        MeasureInfo::new(
+            "amplitude_m",
+            "m",
+            Needs::Any,
+            "half the peak-to-peak of the last full swing (a maximum and the minimum after it): the amplitude after t_end",
+        ),
+        MeasureInfo::new("max_abs_x_m", "m", Needs::Any, "largest |x| over the run"),
+        MeasureInfo::new(
+            "growth_per_cycle_m",
+            "m",
+            Needs::Any,
+            "mean change of the maximum from one cycle to the next (eq. 29 without damping)",
+        ),
+        MeasureInfo::new("cycles", "1", Needs::Any, "maxima of x in the run"),
+        MeasureInfo::new(
+            "halted",
+            "true/false",
+            Needs::Any,
+            "the motion stopped at a Filippov pseudo-equilibrium (§3.1's damping strategy)",
+        ),
+        MeasureInfo::new(
+            "halt_time_s",
+            "s",
+            Needs::Any,
+            "time of the halt; empty if none",
+        ),
+        MeasureInfo::new(
+            "halt_x_m",
+            "m",
+            Needs::Any,
+            "where the body rests after the halt; empty if none",
+        ),
+        MeasureInfo::new(
+            "settled_amplitude_m",
+            "m",
+            Needs::Any,
+            "mean half-swing of the last five cycles, where pumping balances dissipation; empty with fewer than five",
+        ),
+        MeasureInfo::new(
+            "settled",
+            "true/false",
+            Needs::Any,
+            "the last half-swing is within 0.1 % of the one before (needs five cycles)",
+        ),
+        MeasureInfo::new(
+            "damping_ratio",
+            "1",
+            Needs::Model,
+            "c/(2mω) at the small-amplitude frequency",
+        ),
+        MeasureInfo::new(
+            "balanced_amplitude_estimate_m",
+            "m",
+            Needs::Model,
+            "linear estimate of the settled amplitude, 2mωh(sin φ₊ − sin φ₋)/(πc)",
+        ),
+        MeasureInfo::new(
+            "growth_per_cycle_model_m",
+            "m",
+            Needs::Model,
+            "eq. (29)'s change of the amplitude per cycle",
+        ),
+    ];
+
     fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError> {
         scene::load_shake(file, overrides)
+    }
+    fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
+        scene::load_shake_text(origin, text, &Overrides::default())
+    }
+    fn measure(&self, name: &str, runs: &Runs<ShakeSample>) -> Measure {
+        let p = &self.params;
+        match name {
+            "damping_ratio" => return Measure::number(Some(p.damping_ratio())),
+            "balanced_amplitude_estimate_m" => {
+                return Measure::number(Some(p.balanced_amplitude()));
+            }
+            "growth_per_cycle_model_m" => {
+                return Measure::number(Some(p.amplitude_change_per_cycle()));
+            }
+            _ => {}
+        }
+        let Some(outcome) = runs.primary() else {
+            return Measure::Missing;
+        };
+        let traj = &outcome.trajectory;
+        // Half the peak-to-peak of each cycle: a maximum (the switch to φ₋) and the minimum
+        // after it.
+        let switches = outcome.switches();
+        let swings: Vec<f64> = switches
+            .windows(2)
+            .filter(|w| w[0].phi_after == p.posture(-1.0))
+            .map(|w| 0.5 * (w[0].position[0] - w[1].position[0]))
+            .collect();
+        let tail = &swings[swings.len().saturating_sub(5)..];
+        let halt = match traj.end {
+            RunEnd::Halted { t, position } => Some((t, position)),
+            _ => None,
+        };
+        let points = || {
+            analysis::turning_points(
+                &traj.times(),
+                &traj.column("x").unwrap_or_default(),
+                &traj.column("vx").unwrap_or_default(),
+            )
+        };
+        match name {
+            "amplitude_m" => Measure::number(swings.last().copied()),
+            "max_abs_x_m" => {
+                Measure::number(traj.samples.iter().map(|s| s.x.abs()).reduce(f64::max))
+            }
+            "growth_per_cycle_m" => {
+                let gains = analysis::amplitude_per_cycle(&points());
+                Measure::number(
+                    (!gains.is_empty()).then(|| gains.iter().sum::<f64>() / gains.len() as f64),
+                )
+            }
+            "cycles" => Measure::Count(analysis::maxima(&points()).len()),
+            "halted" => Measure::Flag(halt.is_some()),
+            "halt_time_s" => Measure::number(halt.map(|h| h.0)),
+            "halt_x_m" => Measure::number(halt.map(|h| h.1)),
+            "settled_amplitude_m" => {
+                Measure::number((tail.len() == 5).then(|| tail.iter().sum::<f64>() / 5.0))
+            }
+            "settled" => {
+                Measure::Flag(tail.len() == 5 && (tail[4] - tail[3]).abs() < 1e-3 * tail[4])
+            }
+            _ => Measure::Missing,
+        }
     }
     fn run_settings(&self) -> &RunSettings {
         &self.run

@@ -1,7 +1,8 @@
 //! In-plane vibration (§2.3, §3.3, Figure 5, appendix A) as a [`Motion`]: the body on N
 //! radial strands that pull only when stretched, or on the continuum web.
 
-use super::Motion;
+use super::measure::{Measure, MeasureInfo, Needs};
+use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
 use crate::model::vibrate::{self, StrandWeb, Web};
@@ -18,8 +19,93 @@ impl Motion for VibrateScene {
     const ENGINE_DT: f64 = engine::defaults::VIBRATE_DT;
     const FIRST_INTEGRAL: &'static str = "(energy, relative)";
 
+    const MEASURES: &'static [MeasureInfo] = &[
+        MeasureInfo::new(
+            "orbit_class",
+            "box/loop",
+            Needs::Any,
+            "box (the angular momentum about the centre changes sign) or loop (§3.3, Figure 5)",
+        ),
+        MeasureInfo::new(
+            "momentum_reversals",
+            "1",
+            Needs::Any,
+            "sign changes of the angular momentum x ẏ − y ẋ",
+        ),
+        MeasureInfo::new(
+            "major_axis_from_vertical_deg",
+            "deg",
+            Needs::Any,
+            "angle of the orbit's major axis (position covariance) from the vertical, in [0, 180)",
+        ),
+        MeasureInfo::new(
+            "anisotropy",
+            "1",
+            Needs::Any,
+            "1 − λ_min/λ_max of the position covariance: 0 round, 1 a line",
+        ),
+        MeasureInfo::new(
+            "radius_max_m",
+            "m",
+            Needs::Any,
+            "largest distance from the centre",
+        ),
+        MeasureInfo::new(
+            "linear_frequency_x_hz",
+            "Hz",
+            Needs::Model,
+            "linear frequency along x at the centre, √(K_xx/m)/2π (eq. 16 for a regular web); empty for the continuum",
+        ),
+        MeasureInfo::new(
+            "linear_frequency_y_hz",
+            "Hz",
+            Needs::Model,
+            "linear frequency along y (the vertical), √(K_yy/m)/2π; empty for the continuum",
+        ),
+    ];
+
     fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError> {
         scene::load_vibrate(file, overrides)
+    }
+    fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
+        scene::load_vibrate_text(origin, text, &Overrides::default())
+    }
+    fn measure(&self, name: &str, runs: &Runs<VibrateSample>) -> Measure {
+        let axis_frequency = |i: usize| match &self.web {
+            Web::Strands(w) => Measure::number(Some(w.axis_frequencies()[i])),
+            Web::Continuum(_) => Measure::Missing,
+        };
+        match name {
+            "linear_frequency_x_hz" => return axis_frequency(0),
+            "linear_frequency_y_hz" => return axis_frequency(1),
+            _ => {}
+        }
+        let Some(outcome) = runs.primary() else {
+            return Measure::Missing;
+        };
+        let samples = &outcome.trajectory.samples;
+        let column = |pick: fn(&VibrateSample) -> f64| samples.iter().map(pick).collect::<Vec<_>>();
+        let (x, y) = (column(|s| s.x), column(|s| s.y));
+        match name {
+            "orbit_class" | "momentum_reversals" => {
+                let (class, reversals) =
+                    analysis::orbit_class(&x, &y, &column(|s| s.vx), &column(|s| s.vy));
+                if name == "orbit_class" {
+                    Measure::Text(class.name())
+                } else {
+                    Measure::Count(reversals)
+                }
+            }
+            "major_axis_from_vertical_deg" => {
+                let (axis, _) = analysis::principal_axis(&x, &y);
+                Measure::number(Some(axis.to_degrees().rem_euclid(180.0)))
+            }
+            "anisotropy" => Measure::number(Some(analysis::principal_axis(&x, &y).1)),
+            "radius_max_m" => {
+                Measure::number(x.iter().zip(&y).map(|(a, b)| a.hypot(*b)).reduce(f64::max))
+            }
+            _ => Measure::Missing,
+        }
     }
     fn run_settings(&self) -> &RunSettings {
         &self.run

@@ -2,7 +2,8 @@
 //! through its legs (eq. 15 with §2.2's legs, [`crate::model::web3d`]), passive or pumping
 //! out of the plane as in §3.1 — the extension §2.3 and §4 ask for.
 
-use super::Motion;
+use super::measure::{Measure, MeasureInfo, Needs};
+use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
 use crate::model::web3d;
@@ -19,8 +20,95 @@ impl Motion for Web3dScene {
     const ENGINE_DT: f64 = engine::defaults::WEB3D_DT;
     const FIRST_INTEGRAL: &'static str = "(energy within swings, relative)";
 
+    const MEASURES: &'static [MeasureInfo] = &[
+        MeasureInfo::new(
+            "in_plane_share_max",
+            "1",
+            Needs::Any,
+            "largest share of the linearised mode energy the in-plane motion holds over the run (energy exchange into the plane)",
+        ),
+        MeasureInfo::new(
+            "out_of_plane_share_max",
+            "1",
+            Needs::Any,
+            "largest share the out-of-plane motion holds (exchange out of the plane)",
+        ),
+        MeasureInfo::new(
+            "in_plane_amplitude_m",
+            "m",
+            Needs::Any,
+            "largest in-plane distance from the equilibrium X* of the starting posture",
+        ),
+        MeasureInfo::new(
+            "out_of_plane_amplitude_m",
+            "m",
+            Needs::Any,
+            "largest |z − z*| from that equilibrium",
+        ),
+        MeasureInfo::new(
+            "switches",
+            "1",
+            Needs::Any,
+            "posture switches (turning points of v_n)",
+        ),
+        MeasureInfo::new(
+            "in_plane_frequency_hz",
+            "Hz",
+            Needs::Model,
+            "linear in-plane frequency at the starting posture (the slower of the two in-plane modes)",
+        ),
+        MeasureInfo::new(
+            "out_of_plane_frequency_hz",
+            "Hz",
+            Needs::Model,
+            "linear out-of-plane frequency at the starting posture",
+        ),
+    ];
+
     fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError> {
         scene::load_web3d(file, overrides)
+    }
+    fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
+        scene::load_web3d_text(origin, text, &Overrides::default())
+    }
+    fn measure(&self, name: &str, runs: &Runs<Web3dSample>) -> Measure {
+        let linear = self.params.linearise(self.initial.phi);
+        match name {
+            "in_plane_frequency_hz" => {
+                return Measure::number(Some(linear.in_plane_frequencies()[0]));
+            }
+            "out_of_plane_frequency_hz" => {
+                return Measure::number(Some(linear.out_of_plane_frequency()));
+            }
+            _ => {}
+        }
+        let Some(outcome) = runs.primary() else {
+            return Measure::Missing;
+        };
+        let samples = &outcome.trajectory.samples;
+        let largest = |f: &dyn Fn(&Web3dSample) -> f64| samples.iter().map(f).reduce(f64::max);
+        let share = |s: &Web3dSample, in_plane: bool| {
+            let (e_in, e_n) = linear.energies(s.position, s.velocity);
+            let total = e_in + e_n;
+            if total > 0.0 {
+                if in_plane { e_in / total } else { e_n / total }
+            } else {
+                0.0
+            }
+        };
+        let x = linear.equilibrium;
+        match name {
+            "in_plane_share_max" => Measure::number(largest(&|s| share(s, true))),
+            "out_of_plane_share_max" => Measure::number(largest(&|s| share(s, false))),
+            "in_plane_amplitude_m" => Measure::number(largest(&|s| {
+                (s.position[0] - x[0]).hypot(s.position[1] - x[1])
+            })),
+            "out_of_plane_amplitude_m" => {
+                Measure::number(largest(&|s| (s.position[2] - x[2]).abs()))
+            }
+            "switches" => Measure::Count(outcome.switches().len()),
+            _ => Measure::Missing,
+        }
     }
     fn run_settings(&self) -> &RunSettings {
         &self.run

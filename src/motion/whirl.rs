@@ -1,7 +1,8 @@
 //! The whirl (§3.2, Figure 4) as a [`Motion`]: a spherical pendulum whose pivot circles at
 //! radius b with angular speed ω.
 
-use super::Motion;
+use super::measure::{Measure, MeasureInfo, Needs};
+use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
 use crate::model::whirl::{self, Formulation};
@@ -17,9 +18,101 @@ impl Motion for WhirlScene {
     const COMMAND: &'static str = "whirl";
     const ENGINE_DT: f64 = engine::defaults::WHIRL_DT;
     const FIRST_INTEGRAL: &'static str = "J/kg (Jacobi integral)";
+    const MEASURES: &'static [MeasureInfo] = &[
+        MeasureInfo::new(
+            "z_max_m",
+            "m",
+            Needs::Any,
+            "highest z of the body's centre (z = 0: the web plane)",
+        ),
+        MeasureInfo::new(
+            "touches_web",
+            "true/false",
+            Needs::Any,
+            "the body reaches the web plane z = 0 (§3.2, Figure 4c)",
+        ),
+        MeasureInfo::new(
+            "first_contact_s",
+            "s",
+            Needs::Any,
+            "time of the first touch of z = 0 (an event of the run); empty if none",
+        ),
+        MeasureInfo::new(
+            "contacts",
+            "1",
+            Needs::Any,
+            "number of touches of the web plane",
+        ),
+        MeasureInfo::new(
+            "theta_min_rad",
+            "rad",
+            Needs::Any,
+            "smallest angle θ of the leg from the downward vertical",
+        ),
+        MeasureInfo::new("theta_max_rad", "rad", Needs::Any, "largest θ"),
+        MeasureInfo::new(
+            "jacobi0_j_per_kg",
+            "J/kg",
+            Needs::Model,
+            "Jacobi integral of the start (eq. 32)",
+        ),
+        MeasureInfo::new(
+            "jacobi_web_plane_j_per_kg",
+            "J/kg",
+            Needs::Model,
+            "−½ω²(b + ℓ)²: below it a start provably never reaches the web plane",
+        ),
+        MeasureInfo::new(
+            "excluded_by_jacobi",
+            "true/false",
+            Needs::Model,
+            "the Jacobi bound proves the start never reaches z = 0",
+        ),
+        MeasureInfo::new(
+            "z_bound_m",
+            "m",
+            Needs::Model,
+            "highest z the Jacobi integral allows, −ℓ cos θ_max; empty if unbounded",
+        ),
+    ];
 
     fn load(file: Option<&Path>, overrides: &Overrides) -> Result<Self, SceneError> {
         scene::load_whirl(file, overrides)
+    }
+    fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
+        scene::load_whirl_text(origin, text, &Overrides::default())
+    }
+    fn measure(&self, name: &str, runs: &Runs<WhirlSample>) -> Measure {
+        let p = &self.params;
+        let jacobi = p.initial_jacobi(&self.initial);
+        let primary = runs.primary();
+        let samples = primary.map_or(&[][..], |o| &o.trajectory.samples[..]);
+        let fold = |pick: fn(&WhirlSample) -> f64, max: bool| {
+            samples
+                .iter()
+                .map(pick)
+                .reduce(if max { f64::max } else { f64::min })
+        };
+        match name {
+            "z_max_m" => Measure::number(fold(|s| s.position[2], true)),
+            "touches_web" => primary.map_or(Measure::Missing, |o| {
+                Measure::Flag(!o.contacts().is_empty())
+            }),
+            "first_contact_s" => {
+                Measure::number(primary.and_then(|o| o.contacts().first().map(|c| c.start)))
+            }
+            "contacts" => primary.map_or(Measure::Missing, |o| Measure::Count(o.contacts().len())),
+            "theta_min_rad" => Measure::number(fold(|s| s.theta, false)),
+            "theta_max_rad" => Measure::number(fold(|s| s.theta, true)),
+            "jacobi0_j_per_kg" => Measure::Number(jacobi),
+            "jacobi_web_plane_j_per_kg" => Measure::Number(p.web_plane_jacobi()),
+            "excluded_by_jacobi" => Measure::Flag(!p.may_reach_web(&self.initial)),
+            "z_bound_m" => Measure::number(
+                p.highest_reachable_theta(jacobi)
+                    .map(|theta| -p.leg_length * theta.cos()),
+            ),
+            _ => Measure::Missing,
+        }
     }
     fn run_settings(&self) -> &RunSettings {
         &self.run

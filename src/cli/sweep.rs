@@ -1,0 +1,240 @@
+//! `sweep`: a grid over any scene keys, run on all cores, in shards, or as a Slurm array
+//! job ([`crate::sweep`]).
+
+use super::CliError;
+use crate::motion::Motion;
+use crate::motion::measure;
+use crate::scene::{ShakeScene, VibrateScene, Web3dScene, WhirlScene};
+use crate::sweep::{self, Existing, Options, Shard, SweepError, slurm};
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+
+/// Sweep a motion over a grid of scene values: `sweep SPEC.toml` writes one CSV row per
+/// grid point (axis values, then the measures the spec names). The spec format is in the
+/// README ("Sweeps") and src/sweep/spec.rs; `sweep outcomes MOTION` lists the measures.
+#[derive(Debug, Parser)]
+#[command(
+    name = "sweep",
+    version,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    /// merge, slurm or outcomes; without one, run SPEC.
+    pub command: Option<SweepCommand>,
+    #[command(flatten)]
+    /// Running a spec.
+    pub run: RunArgs,
+}
+
+/// Flags of a sweep run.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// The sweep spec (TOML).
+    #[arg(value_name = "SPEC", required = true)]
+    pub spec: Option<PathBuf>,
+    /// The CSV written [default: recordings/sweep-<spec name>.csv; with --shard,
+    /// recordings/sweep-<spec name>.shard-I-of-N.csv].
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Continue the output: keep its rows and run only the points after them.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Start an existing output again (it is refused otherwise).
+    #[arg(long)]
+    pub force: bool,
+    /// Run only the I-th of N deterministic slices of the grid (0-based), for a cluster.
+    #[arg(long, value_name = "I/N", value_parser = |s: &str| Shard::parse(s))]
+    pub shard: Option<Shard>,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Join shard outputs into OUT: every grid point exactly once, in grid order — the same
+    /// bytes as the single-machine run.
+    Merge {
+        /// The merged CSV.
+        out: PathBuf,
+        /// The shard CSVs.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
+    /// Write the Slurm array job for SPEC (one task per shard, then a merge job that
+    /// depends on them) and, with --submit, submit it.
+    Slurm {
+        /// The sweep spec (TOML).
+        spec: PathBuf,
+        /// Array tasks (shards).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        tasks: u32,
+        /// Submit with sbatch (otherwise only write the scripts).
+        #[arg(long)]
+        submit: bool,
+        /// Slurm partition.
+        #[arg(long, value_name = "P")]
+        partition: Option<String>,
+        /// Time limit per task (Slurm's format, e.g. 1:00:00).
+        #[arg(long, value_name = "T")]
+        time: Option<String>,
+        /// CPUs per task (each task runs that many threads).
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
+        cpus_per_task: u16,
+        /// The merged CSV [default: recordings/sweep-<spec name>.csv]; shards, scripts and
+        /// logs go beside it.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
+    /// List the measures a motion's sweep can record, with their units.
+    Outcomes {
+        /// shake, whirl, vibrate or web3d.
+        #[arg(value_parser = ["shake", "whirl", "vibrate", "web3d"])]
+        motion: String,
+    },
+}
+
+impl From<SweepError> for CliError {
+    fn from(e: SweepError) -> Self {
+        match e {
+            SweepError::BadInput(m) => CliError::BadInput(m),
+            SweepError::Stopped(m) => CliError::RunFailed(m),
+        }
+    }
+}
+
+fn default_out(spec: &Path) -> PathBuf {
+    let stem = spec
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "sweep".into());
+    PathBuf::from("recordings").join(format!("sweep-{stem}.csv"))
+}
+
+/// Run the `sweep` command.
+pub fn run(args: SweepArgs) -> Result<(), CliError> {
+    match args.command {
+        Some(SweepCommand::Merge { out, shards }) => {
+            let points = sweep::merge(&out, &shards)?;
+            eprintln!(
+                "sweep: merged {} shards, {points} points → {}",
+                shards.len(),
+                out.display()
+            );
+            Ok(())
+        }
+        Some(SweepCommand::Outcomes { motion }) => {
+            super::say(&match motion.as_str() {
+                "shake" => catalogue::<ShakeScene>(),
+                "whirl" => catalogue::<WhirlScene>(),
+                "vibrate" => catalogue::<VibrateScene>(),
+                _ => catalogue::<Web3dScene>(),
+            });
+            Ok(())
+        }
+        Some(SweepCommand::Slurm {
+            spec,
+            tasks,
+            submit,
+            partition,
+            time,
+            cpus_per_task,
+            out,
+        }) => {
+            let loaded = sweep::load(&spec)?;
+            let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            let out = absolute(&out.unwrap_or_else(|| default_out(&spec)));
+            if tasks as usize > loaded.points {
+                return Err(CliError::BadInput(format!(
+                    "--tasks {tasks}: more tasks than the grid's {} points",
+                    loaded.points
+                )));
+            }
+            let job = slurm::Job {
+                binary: std::env::current_exe().map_err(|e| {
+                    CliError::BadInput(format!("cannot find this program's path: {e}"))
+                })?,
+                spec: absolute(&spec),
+                out,
+                tasks: tasks as usize,
+                cpus_per_task: cpus_per_task as usize,
+                partition,
+                time,
+            };
+            let (array, merge) = job
+                .write()
+                .map_err(|e| CliError::BadInput(format!("cannot write the job scripts: {e}")))?;
+            eprintln!("sweep: wrote {} and {}", array.display(), merge.display());
+            if submit {
+                let id = slurm::submit(&array, &[]).map_err(CliError::RunFailed)?;
+                println!("array job {id}");
+                let merge_id = slurm::submit(&merge, &[format!("--dependency=afterok:{id}")])
+                    .map_err(CliError::RunFailed)?;
+                println!("merge job {merge_id}");
+            } else {
+                eprintln!(
+                    "sweep: submit with: jobid=$(sbatch --parsable {}) && sbatch --dependency=afterok:$jobid {}",
+                    array.display(),
+                    merge.display()
+                );
+            }
+            Ok(())
+        }
+        None => {
+            let r = args.run;
+            let Some(spec_path) = r.spec else {
+                return Err(CliError::BadInput("no SPEC given".into()));
+            };
+            let spec = sweep::load(&spec_path)?;
+            let shard = r.shard.unwrap_or(Shard::WHOLE);
+            let out = r.out.unwrap_or_else(|| {
+                let whole = default_out(&spec_path);
+                if shard == Shard::WHOLE {
+                    whole
+                } else {
+                    shard.output(&whole)
+                }
+            });
+            crate::interrupt::install();
+            use std::io::IsTerminal;
+            let summary = sweep::run(
+                &spec,
+                &Options {
+                    out: out.clone(),
+                    shard,
+                    existing: if r.resume {
+                        Existing::Resume
+                    } else if r.force {
+                        Existing::Replace
+                    } else {
+                        Existing::Refuse
+                    },
+                    threads: r.threads.map(usize::from),
+                    progress: std::io::stderr().is_terminal(),
+                },
+            )?;
+            eprintln!(
+                "sweep: {} points ({} run now, {} kept from before), {} failed, in {:.2} s → {}",
+                summary.points,
+                summary.ran,
+                summary.resumed,
+                summary.failed,
+                summary.wall_time,
+                out.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+/// The measures of motion `M`, one per line.
+fn catalogue<M: Motion>() -> String {
+    let mut out = format!("{} measures (CSV column [unit]: meaning):\n", M::COMMAND);
+    for m in measure::catalogue::<M>() {
+        out.push_str(&format!("  {} [{}]: {}\n", m.name, m.unit, m.about));
+    }
+    out
+}

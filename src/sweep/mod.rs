@@ -1,0 +1,505 @@
+//! Sweeps: a grid over any scene keys ([`spec`]), each point a scene taken through the
+//! pipeline ([`crate::motion::run`]) and measured from the motion's catalogue
+//! ([`crate::motion::measure`]), one CSV row per point ([`table`]). Points run on all cores;
+//! a grid splits into deterministic shards for a cluster, whose outputs [`merge`] joins into
+//! the single-machine file byte for byte; [`slurm`] writes and submits the array job.
+//!
+//! Rows reach the file in grid order, each appended and flushed as soon as the points
+//! before it are done: a run killed at any moment (a scheduler's time limit) leaves a
+//! valid prefix, and `--resume` continues after it.
+
+pub mod slurm;
+pub mod spec;
+pub mod table;
+
+use crate::interrupt;
+use crate::motion::measure::{self, Measure, MeasureInfo, Needs};
+use crate::motion::{self, Motion};
+use crate::scene::{SceneError, ShakeScene, VibrateScene, Web3dScene, WhirlScene};
+use crate::trajectory::RunEnd;
+pub use spec::Spec;
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// Why a sweep did not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A bad spec, flag or output path (exit 2; nothing written).
+    #[error("{0}")]
+    BadInput(String),
+    /// The sweep stopped (a signal, a write error) after writing the rows it had (exit 1).
+    #[error("{0}")]
+    Stopped(String),
+}
+
+impl From<SceneError> for SweepError {
+    fn from(e: SceneError) -> Self {
+        SweepError::BadInput(e.to_string())
+    }
+}
+
+/// The I-th of N deterministic slices of a grid: the points `[I·P/N, (I+1)·P/N)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This slice, 0-based.
+    pub index: usize,
+    /// Number of slices.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole grid.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Parse `I/N` (0 ≤ I < N).
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("\"{text}\": expected I/N, e.g. 0/4"))?;
+        let (index, count) = (
+            i.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("\"{i}\" is not a shard index"))?,
+            n.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("\"{n}\" is not a shard count"))?,
+        );
+        if count == 0 || index >= count {
+            return Err(format!("{index}/{count}: expected 0 ≤ I < N"));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The grid points of this slice of a grid of `points`.
+    pub fn range(&self, points: usize) -> std::ops::Range<usize> {
+        let at = |i: usize| (i as u128 * points as u128 / self.count as u128) as usize;
+        at(self.index)..at(self.index + 1)
+    }
+
+    /// The shard's output beside `out`: `NAME.shard-I-of-N.csv`.
+    pub fn output(&self, out: &Path) -> PathBuf {
+        let stem = out
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        out.with_file_name(format!("{stem}.shard-{}-of-{}.csv", self.index, self.count))
+    }
+}
+
+/// What to do with an output file that exists.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Existing {
+    /// Refuse (exit 2): a finished sweep is not overwritten by accident.
+    Refuse,
+    /// Keep its rows and run the points after them (`--resume`).
+    Resume,
+    /// Start it again (`--force`).
+    Replace,
+}
+
+/// How to run a sweep.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// The CSV written.
+    pub out: PathBuf,
+    /// The slice of the grid run here.
+    pub shard: Shard,
+    /// An existing `out`.
+    pub existing: Existing,
+    /// Worker threads (`None`: all cores).
+    pub threads: Option<usize>,
+    /// Draw a progress bar with an ETA on stderr.
+    pub progress: bool,
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Points of this shard.
+    pub points: usize,
+    /// Points already in the file (resumed).
+    pub resumed: usize,
+    /// Points run now.
+    pub ran: usize,
+    /// Points that failed (a row with its reason).
+    pub failed: usize,
+    /// Wall time, s.
+    pub wall_time: f64,
+}
+
+/// The measures `spec` asks for, from `M`'s catalogue, checked against its solver.
+pub fn check_outcomes<M: Motion>(spec: &Spec) -> Result<Vec<&'static MeasureInfo>, SceneError> {
+    let error = |key: &str, message: String| SceneError {
+        origin: spec.path.display().to_string(),
+        key: key.into(),
+        message,
+    };
+    let mut measures = Vec::new();
+    for name in &spec.outcomes {
+        let Some(info) = measure::find::<M>(name) else {
+            let known: Vec<&str> = measure::catalogue::<M>().map(|m| m.name).collect();
+            return Err(error(
+                "outcomes",
+                format!(
+                    "\"{}\" is not a measure of {}; expected one of: {}",
+                    crate::cli::cap_echo(name, crate::cli::ECHO_LIMIT),
+                    M::COMMAND,
+                    known.join(", ")
+                ),
+            ));
+        };
+        let solver = spec.solver;
+        let missing = match info.needs {
+            Needs::Ode => !solver.runs_ode(),
+            Needs::Engine => !solver.runs_engine(),
+            Needs::Both => solver != motion::SolverChoice::Both,
+            Needs::Any | Needs::Model => false,
+        };
+        if missing {
+            return Err(error(
+                "outcomes",
+                format!(
+                    "\"{name}\" needs the {:?} run(s); this spec's solver does not run it (set solver = \"both\")",
+                    info.needs
+                ),
+            ));
+        }
+        if measures.iter().any(|m: &&MeasureInfo| m.name == name) {
+            return Err(error("outcomes", format!("\"{name}\" is listed twice")));
+        }
+        measures.push(info);
+    }
+    Ok(measures)
+}
+
+/// Load the spec at `path` and check it completely for its motion: keys, values, measures.
+pub fn load(path: &Path) -> Result<Spec, SceneError> {
+    let spec = spec::load(path)?;
+    match spec.motion {
+        crate::scene::Motion::Shake => check::<ShakeScene>(&spec)?,
+        crate::scene::Motion::Whirl => check::<WhirlScene>(&spec)?,
+        crate::scene::Motion::Vibrate => check::<VibrateScene>(&spec)?,
+        crate::scene::Motion::Web3d => check::<Web3dScene>(&spec)?,
+    }
+    Ok(spec)
+}
+
+fn check<M: Motion>(spec: &Spec) -> Result<(), SceneError> {
+    check_outcomes::<M>(spec)?;
+    spec.check_values(M::load_text)
+}
+
+/// Run the sweep `spec` (already [`load`]ed) as `options` say.
+pub fn run(spec: &Spec, options: &Options) -> Result<Summary, SweepError> {
+    match spec.motion {
+        crate::scene::Motion::Shake => run_motion::<ShakeScene>(spec, options),
+        crate::scene::Motion::Whirl => run_motion::<WhirlScene>(spec, options),
+        crate::scene::Motion::Vibrate => run_motion::<VibrateScene>(spec, options),
+        crate::scene::Motion::Web3d => run_motion::<Web3dScene>(spec, options),
+    }
+}
+
+/// Measure one grid point: its scene, the solvers, the measures; `Err` is the reason of a
+/// failed point (a scene refused in this combination, a step too coarse, a solver failure,
+/// a non-finite state, a panic).
+pub fn evaluate<M: Motion>(
+    spec: &Spec,
+    measures: &[&MeasureInfo],
+    point: usize,
+) -> Result<Vec<Measure>, String> {
+    let attempt = || -> Result<Vec<Measure>, String> {
+        let text = spec.scene_text(point)?;
+        let scene = M::load_text(&spec.path, &text).map_err(|e| e.message_with_key())?;
+        if let (motion::SolverChoice::Engine | motion::SolverChoice::Both, Some(why)) =
+            (spec.solver, scene.engine_unavailable())
+        {
+            return Err(format!("engine: {why}"));
+        }
+        motion::check_work(&scene, spec.solver)?;
+        let mut runs = motion::run(&scene, spec.solver);
+        for outcome in runs.ode.iter_mut().chain(runs.engine.iter_mut()) {
+            crate::cli::stop_at_non_finite(&mut outcome.trajectory);
+            if let RunEnd::Failed { t, reason } = &outcome.trajectory.end {
+                return Err(format!(
+                    "{} failed at t = {t} s: {reason}",
+                    outcome.trajectory.solver.name()
+                ));
+            }
+        }
+        Ok(measures
+            .iter()
+            .map(|m| measure::measure(&scene, m, &runs))
+            .collect())
+    };
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(attempt)).unwrap_or_else(|panic| {
+        let text = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        Err(format!("panic: {text}"))
+    })
+}
+
+/// Rows finished out of order wait here until the points before them are written.
+struct Ordered {
+    next: usize,
+    pending: BTreeMap<usize, String>,
+    file: std::fs::File,
+    error: Option<io::Error>,
+}
+
+impl Ordered {
+    fn push(&mut self, k: usize, line: String) {
+        self.pending.insert(k, line);
+        while let Some(line) = self.pending.remove(&self.next) {
+            // One write per row, straight to the file (no buffer to lose on a kill).
+            if let Err(e) = self.file.write_all(line.as_bytes()) {
+                self.error.get_or_insert(e);
+                return;
+            }
+            self.next += 1;
+        }
+    }
+}
+
+fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, SweepError> {
+    let started = std::time::Instant::now();
+    let measures = check_outcomes::<M>(spec)?;
+    let header = table::header(spec, &measures);
+    let range = options.shard.range(spec.points);
+    let (file, resumed) = open_output(
+        &options.out,
+        &header,
+        spec.points,
+        range.clone(),
+        options.existing,
+    )?;
+    let todo: Vec<usize> = range.clone().skip(resumed).collect();
+    let bar = if options.progress {
+        let bar = indicatif::ProgressBar::new(todo.len() as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{prefix} [{bar:30}] {pos}/{len} points, {elapsed} elapsed, ETA {eta}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_prefix(
+            spec.path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let ordered = Mutex::new(Ordered {
+        next: 0,
+        pending: BTreeMap::new(),
+        file,
+        error: None,
+    });
+    let next = AtomicUsize::new(0);
+    let failed = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let threads = options
+        .threads
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SweepError::BadInput(format!("cannot start {threads} threads: {e}")))?;
+    // Each worker takes the next point when it is free, so rows finish nearly in order
+    // and few wait in `pending` (a split of the range per thread would hold half the grid
+    // back until the end).
+    pool.scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|_| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    if k >= todo.len() || stop.load(Ordering::Relaxed) || interrupt::requested() {
+                        break;
+                    }
+                    let point = todo[k];
+                    let result = evaluate::<M>(spec, &measures, point);
+                    // A point cut short by the signal is not a result: leave it to --resume.
+                    if interrupt::requested() {
+                        break;
+                    }
+                    if result.is_err() {
+                        failed.fetch_add(1, Ordering::Relaxed);
+                    }
+                    let line = table::row(point, &spec.values(point), &result, measures.len());
+                    let mut out = ordered.lock().unwrap_or_else(|p| p.into_inner());
+                    out.push(k, line);
+                    if out.error.is_some() {
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                    bar.inc(1);
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let ordered = ordered.into_inner().unwrap_or_else(|p| p.into_inner());
+    let written = ordered.next;
+    if let Some(e) = ordered.error {
+        return Err(SweepError::Stopped(format!(
+            "{}: writing a row failed after {} of {} points: {e}",
+            options.out.display(),
+            resumed + written,
+            range.len()
+        )));
+    }
+    if interrupt::requested() || written < todo.len() {
+        return Err(SweepError::Stopped(format!(
+            "interrupted after {} of {} points; {} holds them — run again with --resume to finish",
+            resumed + written,
+            range.len(),
+            options.out.display()
+        )));
+    }
+    Ok(Summary {
+        points: range.len(),
+        resumed,
+        ran: written,
+        failed: failed.into_inner(),
+        wall_time: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Open the output for appending rows: a new file with `header`, or (resuming) the
+/// existing one after checking it is this sweep's, cut after its last complete row.
+/// Returns the file and the number of this shard's points already in it.
+fn open_output(
+    out: &Path,
+    header: &str,
+    points: usize,
+    range: std::ops::Range<usize>,
+    existing: Existing,
+) -> Result<(std::fs::File, usize), SweepError> {
+    let bad = |m: String| SweepError::BadInput(format!("{}: {m}", out.display()));
+    let exists = out.exists();
+    if exists && existing == Existing::Refuse {
+        return Err(bad(
+            "exists; run with --resume to continue it, or --force to start it again".into(),
+        ));
+    }
+    if exists && existing == Existing::Resume {
+        let file = table::read(out).map_err(|e| bad(format!("cannot resume: {e}")))?;
+        if file.header != header || file.points != points {
+            return Err(bad(
+                "was written by another spec (its header differs); remove it or choose another --out".into(),
+            ));
+        }
+        let expected: Vec<usize> = range.clone().take(file.rows.len()).collect();
+        let found: Vec<usize> = file.rows.iter().map(|r| r.0).collect();
+        if found != expected {
+            return Err(bad(format!(
+                "its rows are not the first points of this shard ({}..{}) in order; remove it to start again",
+                range.start, range.end
+            )));
+        }
+        let handle = std::fs::OpenOptions::new()
+            .write(true)
+            .open(out)
+            .and_then(|f| {
+                // Drop a row cut short by a kill.
+                f.set_len(file.complete_bytes as u64)?;
+                Ok(f)
+            })
+            .map_err(|e| bad(format!("cannot resume: {e}")))?;
+        let handle = {
+            let mut h = handle;
+            std::io::Seek::seek(&mut h, std::io::SeekFrom::End(0))
+                .map_err(|e| bad(e.to_string()))?;
+            h
+        };
+        return Ok((handle, file.rows.len()));
+    }
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| bad(format!("cannot create its folder: {e}")))?;
+    }
+    let mut file =
+        std::fs::File::create(out).map_err(|e| bad(format!("cannot write there: {e}")))?;
+    file.write_all(header.as_bytes())
+        .map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
+    Ok((file, 0))
+}
+
+/// Join shard outputs into `out`: every point of the grid exactly once, in grid order, the
+/// header checked equal across shards; the bytes are those of the single-machine run.
+/// Written atomically: on any error nothing is written.
+pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<usize, SweepError> {
+    let mut header: Option<(String, usize, &Path)> = None;
+    let mut rows: BTreeMap<usize, String> = BTreeMap::new();
+    let mut duplicates = Vec::new();
+    for path in shards {
+        let file = table::read(path).map_err(|e| SweepError::BadInput(e.to_string()))?;
+        match &header {
+            None => header = Some((file.header.clone(), file.points, path)),
+            Some((h, _, first)) if *h != file.header => {
+                return Err(SweepError::BadInput(format!(
+                    "{} and {}: different headers; they come from different specs",
+                    first.display(),
+                    path.display()
+                )));
+            }
+            _ => {}
+        }
+        for (point, line) in file.rows {
+            if rows.insert(point, line).is_some() {
+                duplicates.push(point);
+            }
+        }
+    }
+    let Some((header, points, _)) = header else {
+        return Err(SweepError::BadInput("no shard files given".into()));
+    };
+    let list = |v: &[usize]| {
+        let shown: Vec<String> = v.iter().take(10).map(|p| p.to_string()).collect();
+        format!(
+            "{}{}",
+            shown.join(", "),
+            if v.len() > 10 { ", …" } else { "" }
+        )
+    };
+    if !duplicates.is_empty() {
+        return Err(SweepError::BadInput(format!(
+            "{} points appear in more than one row: {}",
+            duplicates.len(),
+            list(&duplicates)
+        )));
+    }
+    let missing: Vec<usize> = (0..points).filter(|p| !rows.contains_key(p)).collect();
+    if !missing.is_empty() {
+        return Err(SweepError::BadInput(format!(
+            "{} of {points} points are missing (unfinished shards? resubmit them with --resume): {}",
+            missing.len(),
+            list(&missing)
+        )));
+    }
+    if let Some(extra) = rows.keys().find(|&&p| p >= points) {
+        return Err(SweepError::BadInput(format!(
+            "point {extra} is outside the grid of {points}"
+        )));
+    }
+    let mut file = crate::record::AtomicFile::create(out)
+        .map_err(|e| SweepError::BadInput(format!("{}: cannot write there: {e}", out.display())))?;
+    let written = (|| -> io::Result<()> {
+        let w = file.writer();
+        w.write_all(header.as_bytes())?;
+        for line in rows.values() {
+            w.write_all(line.as_bytes())?;
+        }
+        Ok(())
+    })()
+    .and_then(|()| file.commit());
+    written.map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
+    Ok(points)
+}
