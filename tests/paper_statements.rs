@@ -236,7 +236,8 @@ fn eq_39_first_equality_has_the_wrong_sign_and_39_the_wrong_sign_of_the_sqrt_d_i
 
 #[test]
 fn box_and_loop_readings_follow_the_cells() {
-    let (cells, _) = sweeps::orbits_vs_tension(&sweeps::SweepSizes::quick());
+    let dir = tempfile::tempdir().unwrap();
+    let (cells, _) = sweeps::orbits_vs_tension(dir.path(), true).unwrap();
     // Starts at rest are box orbits in every cell: the level depends on the mix of starts.
     for c in &cells {
         assert_eq!(c.by_impetus[0].0, 0.0);
@@ -245,7 +246,8 @@ fn box_and_loop_readings_follow_the_cells() {
             "{} strings, a = {}",
             c.strings, c.stretch
         );
-        let mean: f64 = c.by_impetus.iter().map(|(_, f)| f).sum::<f64>() / 3.0;
+        let mean: f64 =
+            c.by_impetus.iter().map(|(_, f)| f).sum::<f64>() / c.by_impetus.len() as f64;
         assert!((mean - c.box_fraction).abs() < 1e-12);
     }
     let rows = claims::sweep_claims(&cells, &[]);

@@ -1,12 +1,11 @@
 //! The reproduction report: the quick version regenerates every file, twice with the same
 //! numbers, and its claims table carries a verdict for every claim.
 
-use webdyn::report::{self, ReportOptions, claims::Verdict, sweeps::SweepSizes};
+use webdyn::report::{self, ReportOptions, claims::Verdict};
 
 fn generate(dir: &std::path::Path) -> report::ReportSummary {
     report::generate(&ReportOptions {
         out_dir: dir.to_path_buf(),
-        sizes: SweepSizes::quick(),
         quick: true,
     })
     .unwrap()
@@ -102,7 +101,6 @@ fn report_refuses_to_replace_a_folder_that_is_not_a_report() {
     std::fs::write(dir.path().join("notes.md"), "mine").unwrap();
     let error = report::generate(&ReportOptions {
         out_dir: dir.path().to_path_buf(),
-        sizes: SweepSizes::quick(),
         quick: true,
     });
     assert!(error.is_err());

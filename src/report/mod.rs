@@ -17,16 +17,14 @@ use plot::{Panel, Series, Style};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use sweeps::SweepSizes;
 
 /// What to generate and where.
 #[derive(Debug, Clone)]
 pub struct ReportOptions {
     /// Output folder (docs/report).
     pub out_dir: PathBuf,
-    /// Grid sizes of the sweeps.
-    pub sizes: SweepSizes,
-    /// True for the quick version (small grids), noted in the report.
+    /// True for the quick version: every sweep's axes thinned to
+    /// [`sweeps::QUICK_AXIS_VALUES`] values (CI), noted in the report.
     pub quick: bool,
 }
 
@@ -493,17 +491,23 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
         &vibrates,
     );
 
-    // Sweeps.
-    let sizes = &options.sizes;
-    let (orbits, orbits_csv) = sweeps::orbits_vs_tension(sizes);
-    write_file(dir, "sweeps/orbits-vs-tension.csv", &orbits_csv, &mut files)?;
-    let (stab, stab_csv) = sweeps::stabilimentum(sizes);
-    write_file(dir, "sweeps/stabilimentum.csv", &stab_csv, &mut files)?;
-    let (contacts, contacts_csv) = sweeps::whirl_contacts(sizes);
-    write_file(dir, "sweeps/whirl-contacts.csv", &contacts_csv, &mut files)?;
-    let (damping, damping_csv) = sweeps::shake_dissipation(sizes);
-    write_file(dir, "sweeps/shake-damping.csv", &damping_csv, &mut files)?;
+    // Sweeps: the spec files in sweeps/, through the sweep command's machinery; each writes
+    // its CSV into the report.
+    let quick = options.quick;
+    let (orbits, orbit_run) = sweeps::orbits_vs_tension(dir, quick)?;
+    let (stab, stab_run) = sweeps::stabilimentum(dir, quick)?;
+    let (contacts, contact_run) = sweeps::whirl_contacts(dir, quick)?;
+    let (damping, damping_run) = sweeps::shake_dissipation(dir, quick)?;
+    for run in [&orbit_run, &stab_run, &contact_run, &damping_run] {
+        files.push(run.csv.clone());
+    }
     let mut conclusions = sweep_figures(dir, &orbits, &stab, &contacts, &damping)?;
+    conclusions.grids = grid_texts(
+        &orbit_run.spec,
+        &stab_run.spec,
+        &contact_run.spec,
+        &damping_run.spec,
+    );
     claims.extend(claims::sweep_claims(&orbits, &contacts));
     // The web in three dimensions: in-plane against out-of-plane motion (§4).
     let web3d_dir = dir.join("web3d");
@@ -595,7 +599,10 @@ fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
         "holds for some webs and not others."
     });
     // Dependence on the starts: by impetus over all cells, and by ring in the tensest webs.
-    let impetus = sweeps::orbit_impetus();
+    let impetus: Vec<f64> = orbits
+        .first()
+        .map(|c| c.by_impetus.iter().map(|(v, _)| *v).collect())
+        .unwrap_or_default();
     let share_at = |c: &sweeps::OrbitCell, v: f64| {
         c.by_impetus
             .iter()
@@ -698,8 +705,11 @@ fn box_loop_readings(orbits: &[sweeps::OrbitCell], trend: &[f64]) -> String {
 fn jacobi_text(contacts: &[sweeps::WhirlContact]) -> String {
     use crate::model::whirl::{WhirlInitial, WhirlParams};
     let excluded = contacts.iter().filter(|c| c.excluded).count();
-    let run: Vec<&sweeps::WhirlContact> = contacts.iter().filter(|c| !c.excluded).collect();
-    let margin = run
+    let excluded_touching = contacts
+        .iter()
+        .filter(|c| c.excluded && c.first_contact.is_some())
+        .count();
+    let margin = contacts
         .iter()
         .filter_map(|c| Some(c.z_max? - c.z_bound))
         .fold(f64::NEG_INFINITY, f64::max);
@@ -711,22 +721,16 @@ fn jacobi_text(contacts: &[sweeps::WhirlContact]) -> String {
         zeta_dot: 0.0,
     });
     format!(
-        "The Jacobi integral J is conserved in the pivot's rotating frame and its least value on the web plane is −½ω²(b + ℓ)², so a start with J₀ below that can never touch the web (docs/paper-notes.md). That bound excludes {excluded} of the {} grid points before any integration; they were not run. A start at rest below the pivot needs ω ≥ √(2g/(ℓ + 2b)) = {at_rest:.2} rad/s, above the whole range swept, so every contact below needs an initial swing. {}",
+        "The Jacobi integral J is conserved in the pivot's rotating frame and its least value on the web plane is −½ω²(b + ℓ)², so a start with J₀ below that can never touch the web (docs/paper-notes.md). That bound excludes {excluded} of the {} grid points before any integration; they were integrated all the same as a check of the bound, and {excluded_touching} of them touch the web. A start at rest below the pivot needs ω ≥ √(2g/(ℓ + 2b)) = {at_rest:.2} rad/s, above the whole range swept, so every contact below needs an initial swing. Of the {} runs, {} (largest z_max − bound: {:.2e} m). ",
         contacts.len(),
-        if run.is_empty() {
-            String::new()
+        contacts.len(),
+        // An excluded start rests where its bound is: z_max − bound is then rounding.
+        if margin <= 1e-12 {
+            "every one stays below its Jacobi height bound −ℓ cos θ_max (to rounding)"
         } else {
-            format!(
-                "Of the {} runs integrated, {} (largest z_max − bound: {:.2e} m). ",
-                run.len(),
-                if margin <= 0.0 {
-                    "every one stays below its Jacobi height bound −ℓ cos θ_max"
-                } else {
-                    "some exceed their Jacobi height bound −ℓ cos θ_max, by the solver's error at most"
-                },
-                margin
-            )
-        }
+            "some exceed their Jacobi height bound −ℓ cos θ_max, by the solver's error at most"
+        },
+        margin
     )
 }
 
@@ -738,6 +742,52 @@ struct Conclusions {
     damping: String,
     /// The web3d section's markdown (src/report/web3d.rs).
     web3d: String,
+    /// Each sweep's grid in words, from its spec: orbits, stabilimentum, whirl, damping.
+    grids: [String; 4],
+}
+
+/// The four sweeps' grids in words, read from their specs (no grid written twice).
+fn grid_texts(
+    orbits: &crate::sweep::Spec,
+    stab: &crate::sweep::Spec,
+    whirl: &crate::sweep::Spec,
+    damping: &crate::sweep::Spec,
+) -> [String; 4] {
+    use sweeps::axis_text;
+    let seconds = |s: &crate::sweep::Spec| {
+        sweeps::t_end(s).map_or("the default duration".to_string(), |t| format!("{t} s"))
+    };
+    [
+        format!(
+            "Regular webs of {} strands with pre-stretch a of {} mm; starts on rings of radius {} mm (within a leg-span) at {} directions, at rest or with a tangential impetus of {} m/s (0.03 m/s is Figure 5b's), {} each",
+            axis_text(orbits, "vibrate.strings", 1.0, 0),
+            axis_text(orbits, "vibrate.stretch", 1e3, 1),
+            axis_text(orbits, "vibrate.start.radius", 1e3, 0),
+            orbits.axis("vibrate.start.angle_deg").len(),
+            axis_text(orbits, "vibrate.start.speed", 1.0, 2),
+            seconds(orbits)
+        ),
+        format!(
+            "A six-string web (one strand straight up) with the two vertical strands' stiffness {} N/m (the others keep eq. (36)'s); starts at rest 30 mm from the centre in {} directions of a half-turn ({}°), {} each",
+            axis_text(stab, "vibrate.strand_stiffness[5]", 1.0, 2),
+            stab.axis("vibrate.start.angle_deg").len(),
+            axis_text(stab, "vibrate.start.angle_deg", 1.0, 1),
+            seconds(stab)
+        ),
+        format!(
+            "Eq. (34) with ω of {} rad/s; starts θ₀ of {} rad, θ̇₀ ∈ {} rad/s, ζ₀ ∈ {} rad, ζ̇₀ = 0; {} each",
+            axis_text(whirl, "whirl.omega", 1.0, 1),
+            axis_text(whirl, "whirl.initial[0]", 1.0, 2),
+            axis_text(whirl, "whirl.initial[1]", 1.0, 1),
+            axis_text(whirl, "whirl.initial[2]", 1.0, 2),
+            seconds(whirl)
+        ),
+        format!(
+            "Figure 2's pumping with a viscous term −c ẋ added to eq. (9), c of {} N·s/m, from 1 mm for {}",
+            axis_text(damping, "shake.damping", 1.0, 5),
+            seconds(damping)
+        ),
+    ]
 }
 
 fn sweep_figures(
@@ -1019,6 +1069,7 @@ fn sweep_figures(
         whirl: whirl_text,
         damping: damping_text,
         web3d: String::new(),
+        grids: Default::default(),
     })
 }
 
@@ -1117,28 +1168,23 @@ fn readme(
     let _ = writeln!(s, "## Open questions, measured\n");
     let _ = writeln!(
         s,
-        "### Box versus loop orbits against web tension (§4)\n\n![orbits](orbits-vs-tension.png)\n\nStarts on rings of radius {:.0}–{:.0} mm (within a leg-span), at rest or with a tangential impetus of {} m/s (Figure 5b's) or {} m/s, {} s each; eq. (36)'s web with the pre-stretch a varied. Raw results: [sweeps/orbits-vs-tension.csv](sweeps/orbits-vs-tension.csv).\n\n{}\n",
-        1e3 * sweeps::INNER_RING,
-        1e3 * crate::model::paper::LEG_SPAN,
-        sweeps::orbit_impetus()[1],
-        sweeps::orbit_impetus()[2],
-        crate::model::paper::FIGURE_5_DURATION,
-        c.orbits
+        "### Box versus loop orbits against web tension (§4)\n\n![orbits](orbits-vs-tension.png)\n\n{} ([sweeps/orbits-vs-tension.toml](../../sweeps/orbits-vs-tension.toml)). Raw results: [sweeps/orbits-vs-tension.csv](sweeps/orbits-vs-tension.csv).\n\n{}\n",
+        c.grids[0], c.orbits
     );
     let _ = writeln!(
         s,
-        "### A stabilimentum (§4)\n\n![stabilimentum](stabilimentum.png)\n\nA six-string web (one strand straight up) with the two vertical strands made stiffer; starts at rest 30 mm from the centre in every direction of a half-turn, 3 s each. Raw results: [sweeps/stabilimentum.csv](sweeps/stabilimentum.csv).\n\n{}\n",
-        c.stabilimentum
+        "### A stabilimentum (§4)\n\n![stabilimentum](stabilimentum.png)\n\n{} ([sweeps/stabilimentum.toml](../../sweeps/stabilimentum.toml)). Raw results: [sweeps/stabilimentum.csv](sweeps/stabilimentum.csv).\n\n{}\n",
+        c.grids[1], c.stabilimentum
     );
     let _ = writeln!(
         s,
-        "### Whirling faster: when does the body touch the web? (§3.2)\n\n![whirl contacts](whirl-contacts.png)\n\nEq. (34) with ω from 5 to 13 rad/s; starts θ₀ from 0.02 to 1.2 rad, θ̇₀ ∈ {{0, 2.5, 5, 10}} rad/s, ζ₀ ∈ {{0, ±π/2, π}}, ζ̇₀ = 0; 20 s each. Raw results: [sweeps/whirl-contacts.csv](sweeps/whirl-contacts.csv).\n\n{}\n",
-        c.whirl
+        "### Whirling faster: when does the body touch the web? (§3.2)\n\n![whirl contacts](whirl-contacts.png)\n\n{} ([sweeps/whirl-contacts.toml](../../sweeps/whirl-contacts.toml)). Raw results: [sweeps/whirl-contacts.csv](sweeps/whirl-contacts.csv).\n\n{}\n",
+        c.grids[2], c.whirl
     );
     let _ = writeln!(
         s,
-        "### Shaking against dissipation (§3.1)\n\n![damping](shake-damping.png)\n\nFigure 2's pumping with a viscous term −c ẋ added to eq. (9), from 1 mm for 20 s. Raw results: [sweeps/shake-damping.csv](sweeps/shake-damping.csv).\n\n{}\n",
-        c.damping
+        "### Shaking against dissipation (§3.1)\n\n![damping](shake-damping.png)\n\n{} ([sweeps/shake-damping.toml](../../sweeps/shake-damping.toml)). Raw results: [sweeps/shake-damping.csv](sweeps/shake-damping.csv).\n\n{}\n",
+        c.grids[3], c.damping
     );
     let _ = writeln!(s, "{}", c.web3d);
     s

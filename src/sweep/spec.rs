@@ -493,6 +493,53 @@ fn set(table: &mut Table, key: &str, value: Value) -> Result<(), String> {
 }
 
 impl Spec {
+    /// The same sweep with every dimension cut to at most `max` values, evenly picked and
+    /// keeping both ends (the report's `--quick` grids, from the same spec).
+    pub fn thinned(&self, max: usize) -> Spec {
+        let max = max.max(1);
+        let mut spec = self.clone();
+        for dim in &mut spec.dimensions {
+            if dim.len <= max {
+                continue;
+            }
+            let picks: Vec<usize> = (0..max)
+                .map(|i| match max {
+                    1 => 0,
+                    _ => (i as f64 * (dim.len - 1) as f64 / (max - 1) as f64).round() as usize,
+                })
+                .collect();
+            for &a in &dim.axes {
+                spec.axes[a].values = picks
+                    .iter()
+                    .map(|&i| self.axes[a].values[i].clone())
+                    .collect();
+            }
+            dim.len = max;
+        }
+        spec.points = spec.dimensions.iter().map(|d| d.len).product();
+        spec
+    }
+
+    /// The values of the axis `key` (empty if there is none).
+    pub fn axis(&self, key: &str) -> &[Value] {
+        self.axes
+            .iter()
+            .find(|a| a.key == key)
+            .map_or(&[][..], |a| &a.values[..])
+    }
+
+    /// The values of the axis `key` as numbers.
+    pub fn axis_numbers(&self, key: &str) -> Vec<f64> {
+        self.axis(key)
+            .iter()
+            .filter_map(|v| match v {
+                Value::Integer(i) => Some(*i as f64),
+                Value::Float(f) => Some(*f),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Index of each axis's value at grid point `point` (mixed radix, last dimension
     /// fastest).
     pub fn value_indices(&self, point: usize) -> Vec<usize> {

@@ -1,0 +1,358 @@
+//! The `sweep` command: a spec over scene keys becomes one CSV row per grid point; shards
+//! merged, thread counts and resumed runs all give the single run's bytes; bad specs are
+//! exit 2 naming the key with nothing written; a failing point is a row with its reason.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sweep(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sweep"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn run_to(spec: &Path, out: &Path, extra: &[&str]) {
+    let mut args = vec![spec.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = sweep(&args);
+    assert!(o.status.success(), "{}", text(&o));
+}
+
+fn small() -> PathBuf {
+    repo("tests/slurm/small.toml")
+}
+
+#[test]
+fn four_shards_merged_equal_the_single_run_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let single = dir.path().join("single.csv");
+    run_to(&small(), &single, &[]);
+    let mut shards = Vec::new();
+    for i in 0..4 {
+        let shard = dir.path().join(format!("s{i}.csv"));
+        run_to(&small(), &shard, &["--shard", &format!("{i}/4")]);
+        shards.push(shard);
+    }
+    let merged = dir.path().join("merged.csv");
+    let mut args = vec!["merge", merged.to_str().unwrap()];
+    // Given out of order: the merge orders the points.
+    for s in shards.iter().rev() {
+        args.push(s.to_str().unwrap());
+    }
+    let o = sweep(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(
+        std::fs::read(&merged).unwrap(),
+        std::fs::read(&single).unwrap()
+    );
+    // A missing shard is refused, and nothing is written.
+    let partial = dir.path().join("partial.csv");
+    let o = sweep(&[
+        "merge",
+        partial.to_str().unwrap(),
+        shards[0].to_str().unwrap(),
+        shards[2].to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("missing"), "{}", text(&o));
+    assert!(!partial.exists());
+    // The same shard twice is refused.
+    let o = sweep(&[
+        "merge",
+        partial.to_str().unwrap(),
+        shards[0].to_str().unwrap(),
+        shards[0].to_str().unwrap(),
+        shards[1].to_str().unwrap(),
+        shards[2].to_str().unwrap(),
+        shards[3].to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(!partial.exists());
+}
+
+#[test]
+fn rows_do_not_depend_on_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let (one, two) = (dir.path().join("1.csv"), dir.path().join("2.csv"));
+    run_to(&small(), &one, &["--threads", "1"]);
+    run_to(&small(), &two, &["--threads", "2"]);
+    assert_eq!(std::fs::read(&one).unwrap(), std::fs::read(&two).unwrap());
+    let text = std::fs::read_to_string(&one).unwrap();
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .collect();
+    assert_eq!(rows.len(), 24, "12 ω × 2 starts");
+    for (i, row) in rows.iter().enumerate() {
+        assert!(row.starts_with(&format!("{i},")), "row {i}: {row}");
+    }
+}
+
+#[test]
+fn a_run_cut_in_the_middle_of_a_row_resumes_to_the_same_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole.csv");
+    run_to(&small(), &whole, &[]);
+    let bytes = std::fs::read(&whole).unwrap();
+    for cut in [bytes.len() / 3, bytes.len() / 2 + 7, bytes.len() - 3] {
+        let part = dir.path().join(format!("part{cut}.csv"));
+        std::fs::write(&part, &bytes[..cut]).unwrap();
+        run_to(&small(), &part, &["--resume"]);
+        assert_eq!(std::fs::read(&part).unwrap(), bytes, "cut at byte {cut}");
+    }
+    // Without --resume an existing output is refused, and kept.
+    let o = sweep(&[small().to_str().unwrap(), "--out", whole.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert_eq!(std::fs::read(&whole).unwrap(), bytes);
+}
+
+#[cfg(unix)]
+#[test]
+fn sigterm_keeps_the_finished_rows_and_resume_completes_them() {
+    let dir = tempfile::tempdir().unwrap();
+    // Long enough to be mid-way when the signal comes: 20 s whirls.
+    let spec = dir.path().join("long.toml");
+    std::fs::write(
+        &spec,
+        "motion = \"whirl\"\noutcomes = [\"z_max_m\", \"touches_web\"]\n[base.run]\nt_end = 20.0\n\
+         [axes]\n\"whirl.omega\" = { from = 5.0, to = 13.0, n = 400 }\n",
+    )
+    .unwrap();
+    let whole = dir.path().join("whole.csv");
+    run_to(&spec, &whole, &[]);
+    let out = dir.path().join("cut.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sweep"))
+        .args([
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--threads",
+            "1",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(400));
+    unsafe_kill(child.id(), 15);
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(1), "SIGTERM is a stopped run, exit 1");
+    let cut = std::fs::read(&out).unwrap();
+    let full = std::fs::read(&whole).unwrap();
+    assert!(cut.len() < full.len(), "the run was stopped before the end");
+    assert_eq!(
+        &full[..cut.len()],
+        &cut[..],
+        "what it kept is a prefix of the run"
+    );
+    run_to(&spec, &out, &["--resume"]);
+    assert_eq!(std::fs::read(&out).unwrap(), full);
+}
+
+#[cfg(unix)]
+fn unsafe_kill(pid: u32, signal: i32) {
+    // No libc dependency: the kill command sends the signal.
+    let status = Command::new("kill")
+        .args([format!("-{signal}"), pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+fn bad_spec(body: &str) -> (Output, PathBuf) {
+    let dir = tempfile::tempdir().unwrap().keep();
+    let spec = dir.join("bad.toml");
+    std::fs::write(&spec, body).unwrap();
+    let out = dir.join("out.csv");
+    let o = sweep(&[spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    (o, out)
+}
+
+#[test]
+fn bad_specs_exit_2_naming_the_key_and_write_nothing() {
+    let cases = [
+        (
+            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.omegaa\" = [8, 9]\n",
+            "omegaa",
+        ),
+        (
+            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.omega\" = []\n",
+            "empty axis",
+        ),
+        (
+            "motion = \"whirl\"\noutcomes = [\"orbit_class\"]\n[axes]\n\"whirl.omega\" = [8, 9]\n",
+            "orbit_class",
+        ),
+        (
+            "motion = \"whirl\"\noutcomes = [\"engine_steps\"]\n[axes]\n\"whirl.omega\" = [8, 9]\n",
+            "engine_steps",
+        ),
+        (
+            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.leg_length\" = [0.05, -1]\n",
+            "whirl.leg_length",
+        ),
+        (
+            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.omega\" = { from = 1, to = 2, n = 0 }\n",
+            "n",
+        ),
+        (
+            "motion = \"swing\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.omega\" = [8]\n",
+            "swing",
+        ),
+    ];
+    for (body, named) in cases {
+        let (o, out) = bad_spec(body);
+        assert_eq!(o.status.code(), Some(2), "{body}: {}", text(&o));
+        assert!(text(&o).contains(named), "{body}: {}", text(&o));
+        assert!(
+            text(&o).contains("bad.toml"),
+            "names the file: {}",
+            text(&o)
+        );
+        assert!(!out.exists(), "{body}: nothing written");
+    }
+}
+
+#[test]
+fn a_point_that_fails_is_a_row_with_its_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("mixed.toml");
+    // Each value is valid alone; t_end = 0.5 with sample_dt = 1 is not.
+    std::fs::write(
+        &spec,
+        "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"run.t_end\" = [0.5, 2.0]\n\
+         \"run.sample_dt\" = [0.001, 1.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out.csv");
+    run_to(&spec, &out, &[]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .collect();
+    assert_eq!(rows.len(), 4);
+    assert!(rows[1].starts_with("1,0.5,1,failed,,"), "{}", rows[1]);
+    assert!(rows[1].contains("run.sample_dt"), "{}", rows[1]);
+    for i in [0, 2, 3] {
+        assert!(rows[i].contains(",ok,"), "{}", rows[i]);
+    }
+}
+
+#[test]
+fn the_whirl_contacts_spec_reproduces_the_reports_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("whirl-contacts.csv");
+    run_to(&repo("sweeps/whirl-contacts.toml"), &out, &[]);
+    let committed = repo("docs/report/sweeps/whirl-contacts.csv");
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(&committed).unwrap(),
+        "`sweep sweeps/whirl-contacts.toml` must write the committed report's CSV (regenerate the report after changing the model)"
+    );
+    // The Jacobi bound holds on every run: an excluded start never touches the web, and no
+    // run climbs above its bound (by more than the solver's tolerance).
+    let results = webdyn::sweep::table::Results::read(&out).unwrap();
+    let excluded = results.flags("excluded_by_jacobi");
+    let touches = results.flags("touches_web");
+    let z_max = results.numbers("z_max_m");
+    let bound = results.numbers("z_bound_m");
+    assert!(excluded.iter().filter(|e| **e).count() > 0);
+    for i in 0..excluded.len() {
+        assert!(!(excluded[i] && touches[i]), "row {i}");
+        if let (Some(z), Some(b)) = (z_max[i], bound[i]) {
+            assert!(
+                z <= b + 1e-9,
+                "row {i}: z_max {z} above the Jacobi bound {b}"
+            );
+        }
+    }
+}
+
+#[test]
+fn regular_webs_linear_frequencies_are_eq_16() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("freq.toml");
+    std::fs::write(
+        &spec,
+        "motion = \"vibrate\"\noutcomes = [\"linear_frequency_x_hz\", \"linear_frequency_y_hz\"]\n\
+         [base.run]\nt_end = 0.01\n[axes]\n\"vibrate.strings\" = { from = 3, to = 9, n = 4 }\n\
+         \"vibrate.stretch\" = [0.01, 0.03]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out.csv");
+    run_to(&spec, &out, &[]);
+    let r = webdyn::sweep::table::Results::read(&out).unwrap();
+    let (n, a) = (r.numbers("vibrate.strings"), r.numbers("vibrate.stretch"));
+    let (fx, fy) = (
+        r.numbers("linear_frequency_x_hz"),
+        r.numbers("linear_frequency_y_hz"),
+    );
+    let web = webdyn::model::vibrate::StrandWeb::paper();
+    assert_eq!(n.len(), 8);
+    for i in 0..n.len() {
+        let expected = webdyn::model::vibrate::StrandWeb::regular_frequency(
+            n[i].unwrap() as usize,
+            web.mass,
+            web.stiffness[0],
+            web.natural_length,
+            a[i].unwrap(),
+        );
+        for f in [fx[i].unwrap(), fy[i].unwrap()] {
+            assert!(
+                (f / expected - 1.0).abs() < 1e-12,
+                "N = {:?}: {f} vs {expected}",
+                n[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn slurm_scripts_run_the_shards_and_merge_after_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("small.csv");
+    let o = sweep(&[
+        "slurm",
+        small().to_str().unwrap(),
+        "--tasks",
+        "4",
+        "--time",
+        "0:10:00",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let array = std::fs::read_to_string(dir.path().join("small.sbatch")).unwrap();
+    let merge = std::fs::read_to_string(dir.path().join("small.merge.sbatch")).unwrap();
+    assert!(array.contains("#SBATCH --array=0-3"), "{array}");
+    assert!(array.contains("#SBATCH --time=0:10:00"), "{array}");
+    assert!(
+        array.contains("--shard \"${SLURM_ARRAY_TASK_ID}/4\" --resume"),
+        "{array}"
+    );
+    assert!(merge.contains(" merge "), "{merge}");
+    for i in 0..4 {
+        assert!(
+            merge.contains(&format!("small.shard-{i}-of-4.csv")),
+            "{merge}"
+        );
+    }
+    // More tasks than points is refused.
+    let o = sweep(&["slurm", small().to_str().unwrap(), "--tasks", "100"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+}
