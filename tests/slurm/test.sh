@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# The Slurm test: a parameter sweep run as a real Slurm array job on a one-node cluster
+# (tests/slurm/cluster.sh), merged by a dependent job, must give the same CSV, byte for byte,
+# as the same sweep run on one machine.
+#
+#   bash tests/slurm/test.sh        # as root, after cargo build --release (CI: .ci/run)
+#
+# Skips (prints "SKIP: ..." and exits 0) only if the Slurm tools are not installed or it is
+# not run as root; CI installs them first, so a skip there is visible in the log.
+# Environment: SWEEP (default target/release/sweep), SPEC (default tests/slurm/small.toml),
+# TASKS (default 4), SLURM_TEST_TIMEOUT (seconds to wait for the merge job, default 600).
+set -euo pipefail
+export PATH="$PATH:/usr/sbin:/sbin"  # the daemons live in /usr/sbin
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$ROOT"
+
+SWEEP=${SWEEP:-$ROOT/target/release/sweep}
+SPEC=${SPEC:-$ROOT/tests/slurm/small.toml}
+TASKS=${TASKS:-4}
+TIMEOUT=${SLURM_TEST_TIMEOUT:-600}
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+now() { date +%s.%N; }
+secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
+
+# (a) the tools
+missing=()
+for t in slurmctld slurmd sbatch squeue scontrol sinfo munged munge; do
+  command -v "$t" >/dev/null || missing+=("$t")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "SKIP: Slurm not installed (missing: ${missing[*]}; apt-get install slurmctld slurmd slurm-client munge)"
+  exit 0
+fi
+if [ "$(id -u)" != 0 ]; then
+  echo "SKIP: Slurm not usable (the test cluster runs its daemons as root; this is uid $(id -u))"
+  exit 0
+fi
+[ -x "$SWEEP" ] || fail "$SWEEP not found (cargo build --release builds it)"
+[ -f "$SPEC" ] || fail "spec $SPEC not found"
+
+# (b) the cluster, stopped whatever happens
+TMP=$(mktemp -d /tmp/webdyn-slurm.XXXXXX)
+cleanup() {
+  local rc=$?
+  bash "$ROOT/tests/slurm/cluster.sh" stop "$TMP/cluster" || echo "WARNING: cluster.sh stop failed" >&2
+  if [ "$rc" = 0 ]; then rm -rf "$TMP"; else echo "(files kept in $TMP)" >&2; fi
+  exit "$rc"
+}
+trap cleanup EXIT
+echo "-- starting a one-node cluster in $TMP/cluster"
+bash "$ROOT/tests/slurm/cluster.sh" start "$TMP/cluster"
+export SLURM_CONF=$TMP/cluster/slurm.conf
+
+# (c) the single-machine sweep
+echo "-- single machine: $SWEEP $SPEC --out $TMP/single.csv"
+t0=$(now)
+"$SWEEP" "$SPEC" --out "$TMP/single.csv"
+t1=$(now)
+[ -s "$TMP/single.csv" ] || fail "the single-machine sweep wrote no $TMP/single.csv"
+echo "single machine: $(wc -l <"$TMP/single.csv") lines in $(secs "$t0" "$t1") s"
+
+# (d) the same sweep through Slurm. Submitted from a directory of its own, so that any
+# slurm-*.out the jobs write by default land there and not in the repository.
+mkdir -p "$TMP/submit"
+echo "-- Slurm: $SWEEP slurm $SPEC --tasks $TASKS --submit --out $TMP/merged.csv"
+t2=$(now)
+out=$(cd "$TMP/submit" && "$SWEEP" slurm "$SPEC" --tasks "$TASKS" --submit --out "$TMP/merged.csv") \
+  || { echo "$out"; fail "sweep slurm --submit failed"; }
+echo "$out" | sed 's/^/  sweep slurm: /'
+array_id=$(echo "$out" | sed -n 's/^array job \([0-9][0-9]*\)$/\1/p' | head -n 1)
+merge_id=$(echo "$out" | sed -n 's/^merge job \([0-9][0-9]*\)$/\1/p' | head -n 1)
+[ -n "$array_id" ] || fail "no line 'array job <ID>' in the output of sweep slurm --submit"
+[ -n "$merge_id" ] || fail "no line 'merge job <ID>' in the output of sweep slurm --submit"
+echo "array job $array_id ($TASKS tasks), merge job $merge_id (afterok:$array_id)"
+
+# The value of FIELD in `scontrol show job -o` record(s) of job $1, one line per record.
+job_field() { scontrol show job -o "$1" 2>/dev/null | tr ' ' '\n' | sed -n "s/^$2=//p"; }
+
+# Job logs: the StdOut/StdErr paths scontrol reports for every record (array tasks too).
+print_logs() {
+  local id f seen=" "
+  for id in "$array_id" "$merge_id"; do
+    for f in $(job_field "$id" StdOut) $(job_field "$id" StdErr); do
+      case $seen in *" $f "*) continue ;; esac
+      seen="$seen$f "
+      if [ -f "$f" ]; then
+        echo "---- job log $f"
+        cat "$f"
+      fi
+    done
+  done
+}
+
+# (e) wait for the merge job to end (it waits for the whole array: afterok)
+state=
+deadline=$(( $(date +%s) + TIMEOUT ))
+last=
+while :; do
+  state=$(job_field "$merge_id" JobState | head -n 1)
+  reason=$(job_field "$merge_id" Reason | head -n 1)
+  case $state in
+    PENDING|CONFIGURING|RUNNING|COMPLETING|SUSPENDED|REQUEUED|REQUEUE_HOLD|REQUEUE_FED|RESIZING|SIGNALING|STAGE_OUT) ;;
+    "") state=GONE; break ;;
+    *) break ;;
+  esac
+  # A pending merge whose dependency can never be satisfied has failed
+  # (cluster.sh sets kill_invalid_depend, so this is only a second line of defence).
+  [ "$reason" = DependencyNeverSatisfied ] && { state="PENDING ($reason)"; break; }
+  if [ "$(date +%s)" -ge "$deadline" ]; then
+    squeue || true
+    print_logs
+    fail "the merge job $merge_id has not ended after $TIMEOUT s (state $state, reason $reason)"
+  fi
+  if [ "$state/$reason" != "$last" ]; then
+    echo "  $(date -u +%T) merge job $merge_id: $state ($reason); array: $(squeue -h -j "$array_id" -o '%t' 2>/dev/null | sort | uniq -c | tr -s ' \n' ' ')"
+    last="$state/$reason"
+  fi
+  sleep 1
+done
+t3=$(now)
+
+echo "-- job records"
+scontrol show job -o "$array_id" | tr ' ' '\n' | grep -E '^(JobId|ArrayTaskId|JobState|ExitCode|RunTime|NodeList)=' | paste -sd ' ' \
+  | sed 's/ JobId=/\nJobId=/g' || true
+scontrol show job -o "$merge_id" | tr ' ' '\n' | grep -E '^(JobId|JobState|ExitCode|RunTime|NodeList|Dependency)=' | paste -sd ' ' || true
+echo "-- job logs"
+print_logs
+
+# (f) every array task and the merge completed, with exit code 0, and the CSVs agree
+bad=$(scontrol show job -o "$array_id" | grep -v 'JobState=COMPLETED' \
+  | grep -o 'ArrayTaskId=[0-9-]* .*JobState=[A-Z_]*' | sed 's/ .*JobState=/ /' | paste -sd ',' || true)
+[ -z "$bad" ] || fail "array tasks that did not complete: $bad"
+ntasks=$(scontrol show job -o "$array_id" | grep -c 'JobState=COMPLETED' || true)
+[ "$ntasks" = "$TASKS" ] || fail "$ntasks of $TASKS array tasks completed"
+[ "$state" = COMPLETED ] || fail "the merge job $merge_id ended $state"
+[ "$(job_field "$merge_id" ExitCode)" = 0:0 ] || fail "the merge job $merge_id exited $(job_field "$merge_id" ExitCode)"
+[ -f "$TMP/merged.csv" ] || fail "the merge job wrote no $TMP/merged.csv"
+if ! cmp "$TMP/single.csv" "$TMP/merged.csv"; then
+  diff "$TMP/single.csv" "$TMP/merged.csv" | head -n 20 || true
+  fail "the merged CSV differs from the single-machine CSV"
+fi
+
+# (g) the times
+echo "single machine: $(secs "$t0" "$t1") s; Slurm ($TASKS array tasks + merge, submit to merge done): $(secs "$t2" "$t3") s"
+echo "PASS: the merged Slurm CSV ($(wc -l <"$TMP/merged.csv") lines) equals the single-machine CSV byte for byte"
