@@ -328,12 +328,34 @@ fn keys_for_another_kind_of_web_or_posture_are_refused_not_ignored() {
     let regular = scene_file(
         dir.path(),
         "r.toml",
-        "motion = \"vibrate\"\n[vibrate]\nstrand_stiffness = [1.0, 1.0, 1.0]\n",
+        "motion = \"vibrate\"\n[vibrate]\nweb = \"continuum\"\nstrand_stiffness = [1.0, 1.0, 1.0]\n",
     );
     refused(
         "vibrate",
         &["--scene", regular.to_str().unwrap()],
-        &["r.toml", "vibrate.strand_stiffness"],
+        &["r.toml", "vibrate.strand_stiffness", "\"continuum\""],
+    );
+    // A regular web takes one stiffness per strand (a stabilimentum), and no other count.
+    let counted = scene_file(
+        dir.path(),
+        "n.toml",
+        "motion = \"vibrate\"\n[vibrate]\nstrings = 4\nstrand_stiffness = [1.0, 1.0, 1.0]\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", counted.to_str().unwrap()],
+        &["n.toml", "vibrate.strand_stiffness", "expected 4"],
+    );
+    // The polar start and the Cartesian one together are ambiguous.
+    let both = scene_file(
+        dir.path(),
+        "b.toml",
+        "motion = \"vibrate\"\n[vibrate]\ninitial = [0.01, 0, 0, 0]\nstart = { radius = 0.01 }\n",
+    );
+    refused(
+        "vibrate",
+        &["--scene", both.to_str().unwrap()],
+        &["b.toml", "vibrate.start", "not both"],
     );
     let posture = scene_file(
         dir.path(),

@@ -356,3 +356,26 @@ fn slurm_scripts_run_the_shards_and_merge_after_them() {
     let o = sweep(&["slurm", small().to_str().unwrap(), "--tasks", "100"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
 }
+
+#[test]
+fn a_polar_start_is_the_cartesian_start_it_names() {
+    let origin = Path::new("polar.toml");
+    let scene = webdyn::scene::load_vibrate_text(
+        origin,
+        "[vibrate]\nstart = { radius = 0.03, angle_deg = 30.0, speed = 0.1 }\n",
+        &webdyn::scene::Overrides::default(),
+    )
+    .unwrap();
+    let (s, c) = 30f64.to_radians().sin_cos();
+    let i = scene.initial;
+    for (got, want) in [
+        (i.x, 0.03 * c),
+        (i.y, 0.03 * s),
+        (i.vx, -0.1 * s),
+        (i.vy, 0.1 * c),
+    ] {
+        assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+    }
+    // The tangential speed is perpendicular to the radius: no radial velocity.
+    assert!((i.x * i.vx + i.y * i.vy).abs() < 1e-15);
+}
