@@ -515,6 +515,18 @@ where
     }
 
     let h0 = initial_step(f, t0, tf, &y0, rtol, atol, h_max);
+    // The heuristic squares (f/scale) and (y/scale): with a scale near the subnormals
+    // (atol = 1e-320) or forces near f64::MAX (gravity = 1e300) they overflow and the first
+    // step comes out 0 or NaN, and a zero step never moves t (the run hung).
+    if !(h0 > 0.0 && h0.is_finite() && t0 + h0 > t0) {
+        return Some(OdeEnd::SolverFailed {
+            t: t0,
+            message: cannot_meet(
+                format!("no usable first step (h = {h0:e} s) at t = {t0} s"),
+                settings,
+            ),
+        });
+    }
     let mut t = t0;
     let mut y = y0;
     let mut dydt = f(t, &y);
@@ -531,16 +543,24 @@ where
             }
             h = h_new;
         }
-        if h.abs() < h_prev * 1e-14 {
+        // A step that no longer moves t (or not a positive number at all) would repeat
+        // for ever: reported as an underflow like the crate's relative test.
+        if h.abs() < h_prev * 1e-14 || !(h > 0.0) || t + h <= t {
             return Some(OdeEnd::SolverFailed {
                 t,
-                message: format!("step size underflow (h = {h:e} s) at t = {t} s"),
+                message: cannot_meet(
+                    format!("the step size fell to {h:e} s at t = {t} s (step size underflow)"),
+                    settings,
+                ),
             });
         }
         if attempts >= MAX_STEPS {
             return Some(OdeEnd::SolverFailed {
                 t,
-                message: format!("more than {MAX_STEPS} steps before t = {t} s"),
+                message: cannot_meet(
+                    format!("more than {MAX_STEPS} steps before t = {t} s"),
+                    settings,
+                ),
             });
         }
         attempts += 1;
@@ -577,7 +597,10 @@ where
             if rejects >= MAX_REJECTS {
                 return Some(OdeEnd::SolverFailed {
                     t,
-                    message: format!("{MAX_REJECTS} rejected steps in a row at t = {t} s"),
+                    message: cannot_meet(
+                        format!("{MAX_REJECTS} rejected steps in a row at t = {t} s"),
+                        settings,
+                    ),
                 });
             }
             h = (h * scale).min(h_max);
@@ -656,6 +679,22 @@ where
             return None;
         }
     }
+}
+
+/// A failure of the step control in the project's words: what happened, the tolerances
+/// that could not be met, and what to change. The usual cause is a tolerance far below
+/// the state's scale: where a component passes through zero (a velocity at a turning
+/// point) the error scale atol + rtol·|y| is atol alone, and the error estimate's rounding
+/// cannot get below it (measured: the repository's scenes fail from atol ≈ 1e-24 at
+/// rtol = 1e-10; docs/reliability.md). The other is a force far beyond the scene's
+/// scale (gravity = 1e30 m/s² on a web of 0.6 N/m).
+fn cannot_meet(what: String, settings: &OdeSettings) -> String {
+    format!(
+        "{what}: the adaptive solver cannot keep its error within rtol = {:e}, atol = {:e} \
+         there; raise run.atol (or run.rtol), or check that the scene's forces (mass, \
+         stiffness, gravity) fit its lengths and speeds",
+        settings.rtol, settings.atol
+    )
 }
 
 /// Samples and events of one accepted step from `t_prev` to `t_curr`.
@@ -895,5 +934,33 @@ mod tests {
             &mut NoEvents,
         );
         assert_eq!(nan.end, OdeEnd::NonFinite { t: 0.0 });
+    }
+
+    #[test]
+    fn a_tolerance_the_solver_cannot_meet_fails_at_once_in_plain_words() {
+        // atol = 1e-320 with a velocity of 0: (f/atol)² overflows, the first step came out
+        // 0 and the run repeated it for ever.
+        let settings = OdeSettings {
+            rtol: 1e-10,
+            atol: 1e-320,
+            sample_dt: 0.01,
+            max_step: f64::INFINITY,
+        };
+        let start = std::time::Instant::now();
+        let run = integrate(
+            oscillator,
+            0.0,
+            State::<2>::new(1.0, 0.0),
+            1.0,
+            &settings,
+            &mut NoEvents,
+        );
+        assert!(start.elapsed().as_secs_f64() < 1.0);
+        let OdeEnd::SolverFailed { message, .. } = &run.end else {
+            panic!("{:?}", run.end)
+        };
+        assert!(message.contains("raise run.atol"), "{message}");
+        assert!(message.contains("atol = 1e-320"), "{message}");
+        assert_eq!(run.t, [0.0], "the initial sample is kept");
     }
 }

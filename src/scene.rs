@@ -560,8 +560,11 @@ fn run_settings(
     let rtol = c.number("run.rtol", raw.rtol, 1e-10, "[1e-14, 1e-2]", |v| {
         (1e-14..=1e-2).contains(&v)
     })?;
-    let atol = c.number("run.atol", raw.atol, 1e-12, "(0, 1e-2]", |v| {
-        v > 0.0 && v <= 1e-2
+    // Below 1e-18 the step control cannot meet atol where a component passes through zero
+    // (the repository's scenes fail from 1e-24 at rtol = 1e-10, and 1e-320 hung the shake;
+    // docs/reliability.md); 1e-16 (rtol/100 at the smallest rtol) is the tightest in use.
+    let atol = c.number("run.atol", raw.atol, 1e-12, "[1e-18, 1e-2]", |v| {
+        (1e-18..=1e-2).contains(&v)
     })?;
     // At most 10⁵ engine steps per sample: a smaller step is a typo, not a study.
     let engine_dt = match c.overrides.get_number("run.engine_dt").or(raw.engine_dt) {

@@ -346,3 +346,48 @@ fn keys_for_another_kind_of_web_or_posture_are_refused_not_ignored() {
         &["p.toml", "shake.phi0_deg", "phi_plus_deg = 30"],
     );
 }
+
+/// An absolute tolerance below 1e-18 is refused: where a component passes through zero
+/// the step control cannot meet it (atol = 1e-320 hung the shake, issue 13 item 6).
+#[test]
+fn a_tolerance_below_the_solvers_reach_is_refused_with_its_range() {
+    let dir = tempfile::tempdir().unwrap();
+    for command in ["shake", "whirl", "vibrate"] {
+        let f = scene_file(
+            dir.path(),
+            "atol.toml",
+            &format!("motion = \"{command}\"\n[run]\natol = 1e-320\n"),
+        );
+        refused(
+            command,
+            &["--scene", f.to_str().unwrap()],
+            &["atol.toml", "run.atol", "[1e-18, 1e-2]"],
+        );
+    }
+}
+
+/// Values that each pass their range but whose fastest frequency overflows (mass = 1e-320
+/// kg: √(k/m) = ∞; gravity = 1e308 m/s²: √(g/ℓ) = ∞) are refused before the run, for
+/// either solver, naming the keys to check rather than printing "inf periods".
+#[test]
+fn parameters_whose_frequency_overflows_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for (command, table, key_value) in [
+        ("shake", "shake", "mass = 1e-320"),
+        ("vibrate", "vibrate", "mass = 1e-320"),
+        ("whirl", "whirl", "gravity = 1e308"),
+    ] {
+        let f = scene_file(
+            dir.path(),
+            "over.toml",
+            &format!("motion = \"{command}\"\n[{table}]\n{key_value}\n"),
+        );
+        for solver in ["ode", "engine", "both"] {
+            refused(
+                command,
+                &["--scene", f.to_str().unwrap(), "--solver", solver],
+                &["not finite", "mass", "gravity"],
+            );
+        }
+    }
+}

@@ -517,9 +517,9 @@ fn run_bounded(dir: &Path, name: &str, args: &[&str], limit: Duration) -> Option
     Some(child.wait_with_output().unwrap())
 }
 
-/// A leg of 1e-308 m makes the pendulum frequency √(g/ℓ) ≈ 3e154 rad/s: the ODE could
-/// never span the run and the engine step is unstable, so both are refused at once
-/// (it used to hang beyond Ctrl-C's reach).
+/// A leg of 1e-308 m makes the pendulum frequency √(g/ℓ) overflow (g/ℓ ≈ 9.8e308 > f64::MAX):
+/// the ODE could never span the run and the engine step is unstable, so both are refused
+/// at once, naming the keys to check (it used to hang beyond Ctrl-C's reach).
 #[test]
 fn a_vanishing_leg_is_refused_not_a_hang() {
     let dir = tempfile::tempdir().unwrap();
@@ -533,12 +533,8 @@ fn a_vanishing_leg_is_refused_not_a_hang() {
         .expect("refused within seconds");
         let stderr = stderr(&output);
         assert_eq!(output.status.code(), Some(2), "{solver}: {stderr}");
-        let expected = if solver == "engine" {
-            "ω·dt"
-        } else {
-            "periods"
-        };
-        assert!(stderr.contains(expected), "{solver}: {stderr}");
+        assert!(stderr.contains("not finite"), "{solver}: {stderr}");
+        assert!(stderr.contains("leg_length"), "{solver}: {stderr}");
     }
     assert!(files_in(dir.path()).is_empty());
 }
@@ -658,5 +654,178 @@ fn continuum_quadrature_cannot_hang() {
         let code = output.status.code();
         assert!(matches!(code, Some(0..=2)), "{args:?}: {code:?}");
         assert!(!stderr(&output).contains("panicked"));
+    }
+}
+
+/// A tmpfs of a given size mounted on a fresh folder (a full disk on demand), unmounted
+/// when dropped.
+struct SmallDisk {
+    dir: tempfile::TempDir,
+}
+
+impl SmallDisk {
+    /// Mount `size` (as `mount -o size=`) or say why not: mounting needs root, and a
+    /// container may refuse it even then. `None` skips the test, with the reason printed.
+    fn mount(size: &str) -> Option<Self> {
+        use std::os::unix::fs::MetadataExt;
+        if std::fs::metadata("/proc/self").map(|m| m.uid()).ok() != Some(0) {
+            println!("skipped: mounting a small tmpfs needs root");
+            return None;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let mounted = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(dir.path())
+            .stderr(Stdio::piped())
+            .output();
+        match mounted {
+            Ok(out) if out.status.success() => Some(Self { dir }),
+            Ok(out) => {
+                println!(
+                    "skipped: mount failed: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                None
+            }
+            Err(e) => {
+                println!("skipped: cannot run mount: {e}");
+                None
+            }
+        }
+    }
+
+    fn path(&self) -> &Path {
+        self.dir.path()
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(self.dir.path()).status();
+    }
+}
+
+/// Issue 13, item 2: on a full disk the .rrd writer used to hang for ever (the main thread
+/// waited on the SDK's file-writer thread, which had ended at the first error) and the
+/// first Ctrl-C was ignored. Now the write error ends the run within seconds with exit 1
+/// and the OS's message, the temporary file is removed, the file that was at the target
+/// before is left as it was, and the other recording is still written.
+#[test]
+fn a_full_disk_fails_the_rrd_within_seconds_and_keeps_the_previous_file() {
+    let Some(disk) = SmallDisk::mount("2m") else {
+        return;
+    };
+    let other = tempfile::tempdir().unwrap();
+    let target = disk.path().join("a.rrd");
+    let target_arg = target.to_str().unwrap();
+    // The previous file: a real recording of a short run, small enough to fit.
+    let short = run_in(
+        other.path(),
+        "whirl",
+        &[
+            "--t-end",
+            "0.1",
+            "--solver",
+            "ode",
+            "--rrd",
+            target_arg,
+            "--mcap",
+            "short.mcap",
+        ],
+    );
+    assert_eq!(short.status.code(), Some(0), "{}", stderr(&short));
+    let previous = std::fs::read(&target).unwrap();
+    // The default whirl writes a 4.7 MB .rrd: more than the 2 MB disk holds.
+    let started = Instant::now();
+    let output = run_bounded(
+        other.path(),
+        "whirl",
+        &["--rrd", target_arg, "--mcap", "long.mcap"],
+        Duration::from_secs(60),
+    )
+    .expect("a full disk must not hang the .rrd writer");
+    let elapsed = started.elapsed();
+    let stderr = stderr(&output);
+    println!("full-disk .rrd run: {elapsed:?}");
+    assert!(elapsed < Duration::from_secs(30), "{elapsed:?}");
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("No space left on device"), "{stderr}");
+    assert!(stderr.contains("a.rrd"), "{stderr}");
+    assert!(
+        std::fs::read(&target).unwrap() == previous,
+        "the previous .rrd was changed"
+    );
+    assert_eq!(files_in(disk.path()), ["a.rrd"], "temporary file left");
+    assert!(other.path().join("long.mcap").exists(), "the MCAP was lost");
+}
+
+/// The CSV and the MCAP on a full disk fail as cleanly (exit 1, temporary file removed,
+/// within seconds), and their messages carry the OS's "No space left on device" (the MCAP
+/// writer's own text used to hide it).
+#[test]
+fn a_full_disk_names_the_os_error_for_csv_and_mcap() {
+    let Some(disk) = SmallDisk::mount("1m") else {
+        return;
+    };
+    let other = tempfile::tempdir().unwrap();
+    let csv = disk.path().join("a.csv");
+    let mcap = disk.path().join("a.mcap");
+    for args in [
+        vec![
+            "--solver",
+            "ode",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--no-record",
+        ],
+        vec!["--mcap", mcap.to_str().unwrap(), "--rrd", "kept.rrd"],
+    ] {
+        let output = run_bounded(other.path(), "whirl", &args, Duration::from_secs(60))
+            .expect("a full disk must not hang a writer");
+        let stderr = stderr(&output);
+        assert_eq!(output.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("No space left on device"),
+            "{args:?}: {stderr}"
+        );
+        assert!(
+            files_in(disk.path()).is_empty(),
+            "{:?}",
+            files_in(disk.path())
+        );
+    }
+    assert_eq!(files_in(other.path()), ["kept.rrd"]);
+}
+
+/// Issue 13, item 6: values that each pass their range but leave the adaptive solver no
+/// step it can take (a force far beyond the web's scale) end the run at once with exit 1
+/// and the project's explanation, not a hang (gravity = 1e300 made the first step 0) or
+/// the solver's internals.
+#[test]
+fn solver_failures_are_explained_in_the_projects_words() {
+    let dir = tempfile::tempdir().unwrap();
+    for gravity in ["-1e300", "-1e30"] {
+        let scene = dir.path().join("g.toml");
+        std::fs::write(
+            &scene,
+            format!("motion = \"web3d\"\n[web3d]\ngravity = [0.0, 0.0, {gravity}]\n"),
+        )
+        .unwrap();
+        let output = run_bounded(
+            dir.path(),
+            "web3d",
+            &["--scene", "g.toml", "--solver", "ode", "--no-record"],
+            Duration::from_secs(20),
+        )
+        .expect("a solver failure must not hang");
+        let stderr = stderr(&output);
+        assert_eq!(output.status.code(), Some(1), "{gravity}: {stderr}");
+        for needle in ["ode solver stopped", "raise run.atol", "gravity"] {
+            assert!(
+                stderr.contains(needle),
+                "{gravity}: lacks {needle:?}: {stderr}"
+            );
+        }
+        assert!(!stderr.contains("Invalid input"), "{stderr}");
     }
 }

@@ -159,6 +159,19 @@ pub const WARN_FREQUENCY_ERROR: f64 = 1e-4;
 pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<String>, String> {
     let run = scene.run_settings();
     let omega = scene.fastest_frequency().filter(|w| *w > 0.0);
+    // Each value passed its own range, but together they overflow (mass = 1e-320 kg gives
+    // √(k/m) = ∞; gravity = 1e308 m/s² gives √(g/ℓ) = ∞): no step can resolve that, for
+    // either solver, and the period count or step limit would only read "inf".
+    if let Some(w) = omega
+        && !w.is_finite()
+    {
+        return Err(format!(
+            "the scene's fastest frequency is not finite (ω = {w} rad/s, from √(k/m), √(g/ℓ) \
+             or the drive): a mass too close to 0 or a stiffness or gravity too close to the \
+             largest float ({:e}); check mass, stiffness, gravity and leg_length",
+            f64::MAX
+        ));
+    }
     if let Some(w) = omega
         && solvers.runs_ode()
     {
@@ -190,11 +203,17 @@ pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<
     };
     let limit = crate::model::VERLET_STABILITY_LIMIT;
     if w * dt >= limit {
+        // Plain up to 10⁴; beyond, an exponent (ω·dt of a stiff scene ran to 150 digits).
+        let wdt = w * dt;
+        let wdt = if wdt < 1e4 {
+            format!("{wdt:.3}")
+        } else {
+            format!("{wdt:.3e}")
+        };
         return Err(format!(
-            "engine step {dt:e} s: ω·dt = {:.3} ≥ {limit} for the fastest frequency ω = {w:.4e} \
+            "engine step {dt:e} s: ω·dt = {wdt} ≥ {limit} for the fastest frequency ω = {w:.4e} \
              rad/s, where the engine's Störmer–Verlet step is unstable; use --dt below \
              {:.3e} s (docs/reliability.md)",
-            w * dt,
             limit / w
         ));
     }

@@ -53,9 +53,17 @@ pub fn write<S: Sample>(path: &Path, run: &RecordedRun<S>, log_hz: f64) -> Resul
         path: path.to_path_buf(),
         source,
     };
-    let mcap_error = |e: ::mcap::McapError| RecordError::Mcap {
-        path: path.to_path_buf(),
-        message: e.to_string(),
+    // A write error keeps its io::Error: the writer's own text ("I/O error from writing,
+    // or reading a compression stream") drops the OS's ("No space left on device").
+    let mcap_error = |e: ::mcap::McapError| match e {
+        ::mcap::McapError::Io(source) => RecordError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        e => RecordError::Mcap {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        },
     };
     let mut file = AtomicFile::create(path).map_err(io_error)?;
     {

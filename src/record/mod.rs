@@ -160,6 +160,22 @@ impl AtomicFile {
     }
 }
 
+/// Writes go to [`AtomicFile::writer`], so a library's encoder can own the file and hand
+/// it back for [`AtomicFile::commit`] (the .rrd's encoder in [`rerun`]).
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.writer().write(buf)
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        self.writer().write_all(buf)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.writer().flush()
+    }
+}
+
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if self.writer.is_some() && !self.direct {
@@ -227,76 +243,6 @@ pub fn write_atomic(target: &Path, text: &[u8]) -> io::Result<()> {
     let mut file = AtomicFile::create(target)?;
     file.writer().write_all(text)?;
     file.commit()
-}
-
-/// A path reserved for a file that another library writes (the Rerun SDK's file sink):
-/// the writer gets [`AtomicPath::temporary`], [`AtomicPath::commit`] renames it into
-/// place, dropping it uncommitted removes it. Symlinks and special files are treated as
-/// [`AtomicFile`] treats them: a special file is its own "temporary" path, written
-/// directly, and commit leaves it alone.
-pub struct AtomicPath {
-    target: PathBuf,
-    temporary: PathBuf,
-    committed: bool,
-    direct: bool,
-}
-
-impl AtomicPath {
-    /// Reserve a temporary name beside `target` (creating missing parent folders).
-    pub fn new(target: &Path) -> io::Result<Self> {
-        let resolved = resolve_target(target)?;
-        if is_special_file(&resolved) {
-            // Not opened here: the writer opens it, and a FIFO's reader would see the
-            // end of the stream at a probe's close.
-            return Ok(Self {
-                target: resolved.clone(),
-                temporary: resolved,
-                committed: false,
-                direct: true,
-            });
-        }
-        let probe = AtomicFile::create(&resolved)?;
-        let temporary = probe.temporary.clone();
-        // Keep the probe's (empty) file: the writer truncates it.
-        let mut probe = probe;
-        probe.writer = None;
-        Ok(Self {
-            target: resolved,
-            temporary,
-            committed: false,
-            direct: false,
-        })
-    }
-
-    /// Where the content is written until [`AtomicPath::commit`].
-    pub fn temporary(&self) -> &Path {
-        &self.temporary
-    }
-
-    /// The final path (symlinks followed).
-    pub fn target(&self) -> &Path {
-        &self.target
-    }
-
-    /// Sync the finished file (as [`AtomicFile::commit`] does) and rename it into place.
-    pub fn commit(mut self) -> io::Result<()> {
-        if self.direct {
-            self.committed = true;
-            return Ok(());
-        }
-        File::open(&self.temporary)?.sync_all()?;
-        fs::rename(&self.temporary, &self.target)?;
-        self.committed = true;
-        Ok(())
-    }
-}
-
-impl Drop for AtomicPath {
-    fn drop(&mut self) {
-        if !self.committed && !self.direct {
-            let _ = fs::remove_file(&self.temporary);
-        }
-    }
 }
 
 /// A run to record: the trajectories of one motion and the scene that draws them.

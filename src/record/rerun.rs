@@ -16,21 +16,25 @@ use super::{
     BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError, RecordedRun,
     TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail,
 };
-use crate::record::AtomicPath;
+use crate::record::AtomicFile;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
 use ::rerun::blueprint::components::PanelState;
 use ::rerun::blueprint::{
     Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
     Spatial3DView, TimePanel, TimeSeriesView, Vertical,
 };
+use ::rerun::external::re_build_info::CrateVersion;
+use ::rerun::external::re_log_encoding::{EncodeError, Encoder, EncodingOptions};
 use ::rerun::external::re_log_types::LogMsg;
-use ::rerun::sink::{FileSink, GrpcSink, LogSink};
+use ::rerun::sink::{GrpcSink, LogSink, SinkFlushError};
 use ::rerun::{
     AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars,
     SeriesLines, TextDocument, TextLog, TimeColumn, ViewCoordinates,
 };
 use std::f64::consts::TAU;
 use std::path::Path;
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::time::Duration;
 
 /// The Rerun application id of every webdyn recording.
 pub const APPLICATION_ID: &str = "webdyn";
@@ -66,9 +70,129 @@ fn grpc_sink(url: &str) -> Result<GrpcSink, RecordError> {
     Ok(GrpcSink::new(uri))
 }
 
+/// The .rrd file being written: an encoder of Rerun's own format into an [`AtomicFile`]
+/// that this module owns, shared between the recording stream's sink (which appends each
+/// message on the SDK's thread) and [`write`] (which finishes and commits it).
+///
+/// Rerun's `FileSink` writes on a thread of its own and only logs a write error: on a full
+/// disk its thread ended while `flush_blocking` waited forever for its answer (issue 13,
+/// item 2). Here the first error is kept, later messages are dropped, and [`write`]
+/// returns it as the `io::Error` it was ("No space left on device").
+struct RrdFile {
+    encoder: Option<Encoder<AtomicFile>>,
+    error: Option<EncodeError>,
+}
+
+type SharedRrdFile = Arc<Mutex<RrdFile>>;
+
+/// Lock `file`, also after a panic on another thread (the state stays consistent: an
+/// encoder, or the error that ended it).
+fn lock(file: &SharedRrdFile) -> MutexGuard<'_, RrdFile> {
+    file.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+impl RrdFile {
+    /// Start the .rrd at `target` (under its temporary name; see [`AtomicFile`]) with the
+    /// stream header and options Rerun's `FileSink` uses.
+    fn create(target: &Path) -> Result<SharedRrdFile, RecordError> {
+        let io_error = |source| RecordError::Io {
+            path: target.to_path_buf(),
+            source,
+        };
+        let file = AtomicFile::create(target).map_err(io_error)?;
+        let encoder = Encoder::new_eager(
+            CrateVersion::LOCAL,
+            EncodingOptions::PROTOBUF_COMPRESSED,
+            file,
+        )
+        .map_err(|e| encode_error(target, e))?;
+        Ok(Arc::new(Mutex::new(Self {
+            encoder: Some(encoder),
+            error: None,
+        })))
+    }
+
+    fn append(&mut self, message: &LogMsg) {
+        let Some(encoder) = self.encoder.as_mut() else {
+            return;
+        };
+        if let Err(e) = encoder.append(message) {
+            self.error = Some(e);
+            // Unwrapped, the encoder writes no footer on drop; the file is removed with the
+            // AtomicFile.
+            if let Some(encoder) = self.encoder.take() {
+                drop(encoder.into_inner());
+            }
+        }
+    }
+
+    /// The first write error of the run, if any (the temporary file is then already
+    /// removed).
+    fn take_error(&mut self, target: &Path) -> Result<(), RecordError> {
+        self.error
+            .take()
+            .map_or(Ok(()), |e| Err(encode_error(target, e)))
+    }
+
+    /// Write the footer and rename the file into place.
+    fn finish(&mut self, target: &Path) -> Result<(), RecordError> {
+        let Some(mut encoder) = self.encoder.take() else {
+            return Err(RecordError::Rerun(format!(
+                "{}: the recording was already finished",
+                target.display()
+            )));
+        };
+        encoder
+            .finish()
+            .and_then(|()| encoder.into_inner())
+            .map_err(|e| encode_error(target, e))?
+            .commit()
+            .map_err(|source| RecordError::Io {
+                path: target.to_path_buf(),
+                source,
+            })
+    }
+}
+
+/// An encoder's error as the project's: a write error keeps its `io::Error` (with the OS's
+/// text, e.g. "No space left on device (os error 28)").
+fn encode_error(target: &Path, e: EncodeError) -> RecordError {
+    match e {
+        EncodeError::Write(source) => RecordError::Io {
+            path: target.to_path_buf(),
+            source,
+        },
+        other => RecordError::Rerun(format!("{}: {other}", target.display())),
+    }
+}
+
+/// The recording stream's sink for [`RrdFile`]. It encodes on the SDK's thread that calls
+/// it, so nothing waits on a thread that may have ended.
+struct RrdFileSink(SharedRrdFile);
+
+impl LogSink for RrdFileSink {
+    fn send(&self, message: LogMsg) {
+        lock(&self.0).append(&message);
+    }
+
+    fn send_all(&self, messages: Vec<LogMsg>) {
+        let mut file = lock(&self.0);
+        for message in &messages {
+            file.append(message);
+        }
+    }
+
+    fn flush_blocking(&self, _timeout: Duration) -> Result<(), SinkFlushError> {
+        // Nothing is queued: each message is encoded when it is sent, and the file is
+        // flushed and synced on commit. Errors are reported by `RrdFile::finish`.
+        Ok(())
+    }
+}
+
 /// Record `run` to the .rrd at `path` (if any) and to the live viewer `live` asks for.
-/// The file is written under a temporary name and renamed once the SDK has flushed and
-/// closed it (footer included), so a reader never sees a half-written .rrd.
+/// The file is written under a temporary name and renamed once the stream has ended and
+/// its footer is written, so a reader never sees a half-written .rrd; a write error (a
+/// full disk) ends the file at once and is returned after the run's messages are sent.
 pub fn write<S: Sample>(
     path: Option<&Path>,
     live: &Live,
@@ -76,17 +200,12 @@ pub fn write<S: Sample>(
     log_hz: f64,
 ) -> Result<(), RecordError> {
     let file = match path {
-        Some(p) => Some(AtomicPath::new(p).map_err(|source| RecordError::Io {
-            path: p.to_path_buf(),
-            source,
-        })?),
+        Some(p) => Some((p, RrdFile::create(p)?)),
         None => None,
     };
     let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
-    if let Some(file) = &file {
-        sinks.push(Box::new(
-            FileSink::new(file.temporary()).map_err(rerun_error)?,
-        ));
+    if let Some((_, file)) = &file {
+        sinks.push(Box::new(RrdFileSink(Arc::clone(file))));
     }
     // A viewer that cannot be spawned must not cost the file: record without it and
     // report it at the end.
@@ -138,16 +257,17 @@ pub fn write<S: Sample>(
         Some(e) => Err(e),
         None => flushed,
     };
-    // Dropping the only handle joins the sinks' threads: the file sink writes its footer
-    // and closes the file before we rename it.
+    // Dropping the only handle joins the stream's threads: every message has reached the
+    // file's sink before its footer is written.
     drop(rec);
-    logged?;
-    if let Some(file) = file {
-        let target = file.target().to_path_buf();
-        file.commit().map_err(|source| RecordError::Io {
-            path: target.clone(),
-            source,
-        })?;
+    if let Some((target, file)) = file {
+        let mut file = lock(&file);
+        // The write error first: after one, logging and flushing fail for the same reason.
+        file.take_error(target)?;
+        // A recording that could not be logged whole is not committed (dropped, its
+        // temporary file is removed).
+        logged?;
+        file.finish(target)?;
         flushed.map_err(|e| {
             RecordError::Rerun(format!(
                 "live viewer: {e} ({} was written)",
@@ -156,6 +276,7 @@ pub fn write<S: Sample>(
         })?;
         return Ok(());
     }
+    logged?;
     flushed
 }
 
