@@ -522,7 +522,7 @@ where
         return Some(OdeEnd::SolverFailed {
             t: t0,
             message: cannot_meet(
-                format!("no usable first step (h = {h0:e} s) at t = {t0} s"),
+                format!("no usable first step (h = {h0:.3e} s) at t = {t0} s"),
                 settings,
             ),
         });
@@ -543,13 +543,13 @@ where
             }
             h = h_new;
         }
-        // A step that no longer moves t (or not a positive number at all) would repeat
+        // A step that no longer moves t (zero, negative, NaN) would repeat
         // for ever: reported as an underflow like the crate's relative test.
-        if h.abs() < h_prev * 1e-14 || !(h > 0.0) || t + h <= t {
+        if h.abs() < h_prev * 1e-14 || h.is_nan() || t + h <= t {
             return Some(OdeEnd::SolverFailed {
                 t,
                 message: cannot_meet(
-                    format!("the step size fell to {h:e} s at t = {t} s (step size underflow)"),
+                    format!("the step size fell to {h:.3e} s at t = {t} s (step size underflow)"),
                     settings,
                 ),
             });
