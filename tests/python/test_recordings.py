@@ -6,13 +6,14 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
 from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
 from rerun.experimental import RrdReader
 
-from conftest import RUNS, Recorded, rerun_cli
+from conftest import RUNS, Recorded, binary, rerun_cli
 
 COMMANDS = list(RUNS)
 
@@ -281,3 +282,30 @@ def test_mcap_messages_conform_to_their_schemas(recordings, command) -> None:
     assert set(checked) == TOPICS
     # The scenes are what the 3D panel draws: the body and strands/legs in frame world.
     assert checked["/scene/fixed"] == 1
+
+
+def test_two_runs_record_the_same_data(tmp_path) -> None:
+    """Issue 13, item 10: two runs of one scene write the same data to their .rrd files.
+
+    The bytes differ (random recording, blueprint, chunk and row ids, the wall-clock start
+    time, timed batching and the footer's HashMap order: docs/recordings.md), so the files
+    are compared as Rerun compares them, chunk by chunk with the ids and `log_time` left
+    out.
+    """
+    paths = []
+    for name in ("a", "b"):
+        result = subprocess.run(
+            [
+                str(binary("whirl")), "--t-end", "2", "--rrd", f"{name}.rrd",
+                "--mcap", f"{name}.mcap",
+            ],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert result.returncode == 0, result.stderr
+        paths.append(str(tmp_path / f"{name}.rrd"))
+    compared = rerun_cli("rrd", "compare", "--unordered", *paths)
+    assert compared.returncode == 0, compared.stdout + compared.stderr
+    assert (tmp_path / "a.mcap").read_bytes() == (tmp_path / "b.mcap").read_bytes()
