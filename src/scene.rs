@@ -78,7 +78,7 @@ pub struct RunSettings {
     pub sample_dt: f64,
     /// ODE relative tolerance (0 < rtol < 1; default 1e-10).
     pub rtol: f64,
-    /// ODE absolute tolerance (> 0; default 1e-12).
+    /// ODE absolute tolerance (in [1e-18, 1e-2]; default 1e-12).
     pub atol: f64,
     /// Engine step, s, if the scene or `--dt` sets one.
     pub engine_dt: Option<f64>,
