@@ -184,7 +184,8 @@ impl LogSink for RrdFileSink {
 
     fn flush_blocking(&self, _timeout: Duration) -> Result<(), SinkFlushError> {
         // Nothing is queued: each message is encoded when it is sent, and the file is
-        // flushed and synced on commit. Errors are reported by `RrdFile::finish`.
+        // flushed and synced on commit. A write error is returned by `write` (from
+        // `RrdFile::take_error`) with its io::Error.
         Ok(())
     }
 }
