@@ -587,7 +587,9 @@ where
             let scale = atol + rtol * y[n].abs().max(y_high[n].abs());
             err_norm = err_norm.max(((y_high[n] - y_low[n]) / scale).abs());
         }
-        // max/min, not clamp: a NaN norm gives the smallest ratio, as in the crate.
+        // max/min, not clamp: a NaN norm gives the smallest ratio, as in the crate (clamp
+        // would pass the NaN through).
+        #[allow(clippy::manual_clamp)]
         let mut scale = (SAFETY * err_norm.powf(-1.0 / DEGREE as f64))
             .max(MIN_SCALE)
             .min(MAX_SCALE);
