@@ -11,13 +11,14 @@ use webdyn::motion::{self, Motion, SolverChoice, measure};
 use webdyn::scene::WhirlScene;
 use webdyn::sweep::{self, Existing, Options, Shard};
 
-/// 32 whirl points of 2 s each: Figure 4's start over a range of ω.
+/// 32 whirl points of 20 s each (Figure 4's duration and start) over a range of ω: points
+/// of a few milliseconds, as in the report's whirl-contact sweep.
 fn spec(dir: &Path) -> PathBuf {
     let path = dir.join("bench.toml");
     std::fs::write(
         &path,
         "motion = \"whirl\"\nsolver = \"ode\"\noutcomes = [\"z_max_m\", \"touches_web\", \"theta_max_rad\"]\n\
-         [base.run]\nt_end = 2.0\n[axes]\n\"whirl.omega\" = { from = 5.0, to = 13.0, n = 32 }\n",
+         [base.run]\nt_end = 20.0\n[axes]\n\"whirl.omega\" = { from = 5.0, to = 13.0, n = 32 }\n",
     )
     .unwrap();
     path
@@ -28,7 +29,7 @@ fn benches(c: &mut Criterion) {
     let spec = sweep::load(&spec(dir.path())).unwrap();
     let out = dir.path().join("out.csv");
     let mut group = c.benchmark_group("sweep-32-whirl-points");
-    group.sample_size(20);
+    group.sample_size(10);
     for threads in [1, 2] {
         group.bench_function(format!("threads-{threads}"), |b| {
             b.iter(|| {

@@ -38,6 +38,12 @@ pub trait Sample: Clone + fmt::Debug + Send + Sync {
     fn row(&self) -> Vec<f64>;
     /// Position of the spider's centre of mass in the world frame, m (z up).
     fn position(&self) -> [f64; 3];
+    /// Whether every value of [`Sample::row`] is finite. Checked on every sample of every
+    /// run, so the sample types answer it without building the row (an allocation per
+    /// sample was a third of a short sweep point's time).
+    fn is_finite(&self) -> bool {
+        self.row().iter().all(|v| v.is_finite())
+    }
 }
 
 /// How a run ended.
@@ -116,6 +122,11 @@ impl Sample for ShakeSample {
     fn row(&self) -> Vec<f64> {
         vec![self.t, self.x, self.vx, self.phi]
     }
+    fn is_finite(&self) -> bool {
+        [self.t, self.x, self.vx, self.phi]
+            .iter()
+            .all(|v| v.is_finite())
+    }
     fn position(&self) -> [f64; 3] {
         [self.x, 0.0, 0.0]
     }
@@ -159,6 +170,21 @@ impl Sample for WhirlSample {
             self.pivot[1],
         ]
     }
+    fn is_finite(&self) -> bool {
+        let [x, y, z] = self.position;
+        [
+            self.t,
+            x,
+            y,
+            z,
+            self.theta,
+            self.zeta,
+            self.pivot[0],
+            self.pivot[1],
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
     fn position(&self) -> [f64; 3] {
         self.position
     }
@@ -188,6 +214,11 @@ impl Sample for VibrateSample {
     }
     fn row(&self) -> Vec<f64> {
         vec![self.t, self.x, self.y, self.vx, self.vy, self.taut]
+    }
+    fn is_finite(&self) -> bool {
+        [self.t, self.x, self.y, self.vx, self.vy, self.taut]
+            .iter()
+            .all(|v| v.is_finite())
     }
     fn position(&self) -> [f64; 3] {
         [self.x, self.y, 0.0]
@@ -220,6 +251,13 @@ impl Sample for Web3dSample {
         let [x, y, z] = self.position;
         let [vx, vy, vz] = self.velocity;
         vec![self.t, x, y, z, vx, vy, vz, self.phi, self.taut as f64]
+    }
+    fn is_finite(&self) -> bool {
+        let [x, y, z] = self.position;
+        let [vx, vy, vz] = self.velocity;
+        [self.t, x, y, z, vx, vy, vz, self.phi]
+            .iter()
+            .all(|v| v.is_finite())
     }
     fn position(&self) -> [f64; 3] {
         self.position

@@ -296,11 +296,7 @@ fn check_distinct(outputs: &[(&str, PathBuf)]) -> Result<(), CliError> {
 /// did not catch): that sample and the ones after it are dropped and the run is marked
 /// failed, so no NaN or infinity reaches a CSV or a summary and the command exits 1.
 pub fn stop_at_non_finite<S: Sample>(trajectory: &mut Trajectory<S>) {
-    let Some(k) = trajectory
-        .samples
-        .iter()
-        .position(|s| s.row().iter().any(|v| !v.is_finite()))
-    else {
+    let Some(k) = trajectory.samples.iter().position(|s| !s.is_finite()) else {
         return;
     };
     let row = trajectory.samples[k].row();
