@@ -144,3 +144,56 @@ fi
 # (g) the times
 echo "single machine: $(secs "$t0" "$t1") s; Slurm ($TASKS array tasks + merge, submit to merge done): $(secs "$t2" "$t3") s"
 echo "PASS: the merged Slurm CSV ($(wc -l <"$TMP/merged.csv") lines) equals the single-machine CSV byte for byte"
+
+# (h) a task stopped as at its time limit keeps its rows, and the resubmitted array finishes
+# them. At the limit Slurm sends SIGTERM (then SIGKILL after KillWait); scancel --signal=TERM
+# sends the same signal now, without waiting a minute for the smallest --time.
+LONG=$ROOT/tests/slurm/long.toml
+echo "-- stop and resubmit: $LONG"
+"$SWEEP" "$LONG" --out "$TMP/long-single.csv"
+(cd "$TMP/submit" && "$SWEEP" slurm "$LONG" --tasks 2 --out "$TMP/long.csv")
+t4=$(now)
+long_id=$(cd "$TMP/submit" && sbatch --parsable "$TMP/long.sbatch" | cut -d';' -f1)
+echo "array job $long_id (2 tasks), to be stopped with SIGTERM"
+rows() { if [ -f "$1" ]; then grep -vc '^#' "$1" || true; else echo 0; fi; }
+shards=("$TMP/long.shard-0-of-2.csv" "$TMP/long.shard-1-of-2.csv")
+deadline=$(( $(date +%s) + TIMEOUT ))
+# Wait until both tasks have written a few rows (header row + 3).
+until [ "$(rows "${shards[0]}")" -ge 4 ] && [ "$(rows "${shards[1]}")" -ge 4 ]; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the tasks of $long_id wrote no rows in $TIMEOUT s"
+  sleep 0.2
+done
+scancel --full --signal=TERM "$long_id"
+while squeue -h -j "$long_id" 2>/dev/null | grep -q .; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the signalled tasks of $long_id did not end"
+  sleep 0.5
+done
+scontrol show job -o "$long_id" | tr ' ' '\n' | grep -E '^(JobId|ArrayTaskId|JobState|ExitCode)=' | paste -sd ' ' \
+  | sed 's/ JobId=/\nJobId=/g' || true
+kept=0
+for f in "${shards[@]}"; do
+  n=$(( $(rows "$f") - 1 ))
+  kept=$(( kept + n ))
+  # What a stopped task kept is exactly the start of the single run's rows for its shard.
+  grep -v '^#' "$f" | tail -n +2 > "$TMP/kept.rows"
+  grep -v '^#' "$TMP/long-single.csv" | tail -n +2 | grep -Fxf "$TMP/kept.rows" | cmp - "$TMP/kept.rows" \
+    || fail "$f holds rows that are not the single run's"
+done
+total=$(( $(rows "$TMP/long-single.csv") - 1 ))
+[ "$kept" -lt "$total" ] || fail "the tasks finished before the signal ($kept of $total rows); the stop was not tested"
+echo "stopped: the 2 tasks kept $kept of $total rows"
+grep -E 'interrupted|stopped' "$TMP"/long.slurm-"$long_id"_*.log | sed 's/^/  task log: /' || true
+# Resubmit the same script (--resume is in it), then the merge after it.
+resubmit_id=$(cd "$TMP/submit" && sbatch --parsable "$TMP/long.sbatch" | cut -d';' -f1)
+long_merge=$(cd "$TMP/submit" && sbatch --parsable --dependency=afterok:"$resubmit_id" "$TMP/long.merge.sbatch" | cut -d';' -f1)
+echo "resubmitted: array job $resubmit_id, merge job $long_merge"
+while :; do
+  st=$(job_field "$long_merge" JobState | head -n 1)
+  case $st in PENDING|CONFIGURING|RUNNING|COMPLETING) ;; *) break ;; esac
+  [ "$(date +%s)" -lt "$deadline" ] || fail "merge job $long_merge has not ended (state $st)"
+  sleep 0.5
+done
+[ "$st" = COMPLETED ] || { cat "$TMP"/long.slurm-*.log; fail "merge job $long_merge ended $st"; }
+grep -h 'kept from before' "$TMP"/long.slurm-"$resubmit_id"_*.log | sed 's/^/  resumed task: /' || true
+cmp "$TMP/long-single.csv" "$TMP/long.csv" || fail "the resubmitted, merged CSV differs from the single run"
+echo "PASS: stopped with SIGTERM, resubmitted and merged in $(secs "$t4" "$(now)") s: byte for byte the single run"
