@@ -33,15 +33,27 @@ impl Measure {
         }
     }
 
-    /// The CSV cell: shortest round-trip numbers, empty when missing.
+    /// The CSV cell: shortest round-trip numbers ([`number_cell`]), empty when missing.
     pub fn cell(&self) -> String {
         match self {
-            Measure::Number(v) => v.to_string(),
+            Measure::Number(v) => number_cell(*v),
             Measure::Count(n) => n.to_string(),
             Measure::Flag(b) => b.to_string(),
             Measure::Text(t) => (*t).to_string(),
             Measure::Missing => String::new(),
         }
+    }
+}
+
+/// A number as a CSV cell, in the shortest form that reads back to the same f64: plain
+/// (`0.25`, `12`), or with an exponent below 1e-5 and from 1e16 on (`3.5e-7`), where the
+/// plain form would spell out tens of zeros.
+pub fn number_cell(v: f64) -> String {
+    let magnitude = v.abs();
+    if v != 0.0 && v.is_finite() && !(1e-5..1e16).contains(&magnitude) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
@@ -191,5 +203,29 @@ pub fn measure<M: Motion>(scene: &M, info: &MeasureInfo, runs: &Runs<M::Sample>)
         }
         "engine_wall_time_s" => Measure::number(stats(runs.engine.as_ref()).map(|s| s.wall_time)),
         name => scene.measure(name, runs),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number_cell;
+
+    #[test]
+    fn number_cells_read_back_exactly_and_stay_short() {
+        for v in [
+            0.0,
+            0.25,
+            -12.0,
+            5.7e-5,
+            3.5e-7,
+            1e-300,
+            2.5e16,
+            0.1 + 0.2,
+            f64::MIN_POSITIVE,
+        ] {
+            let cell = number_cell(v);
+            assert_eq!(cell.parse::<f64>().unwrap(), v, "{cell}");
+            assert!(cell.len() <= 24, "{cell}");
+        }
     }
 }

@@ -8,7 +8,7 @@
 //! `csv` crate would do the quoting, but adding it rebuilds rerun's dependency tree (it
 //! changes serde's feature set), for two short functions.
 
-use crate::motion::measure::{Measure, MeasureInfo};
+use crate::motion::measure::{Measure, MeasureInfo, number_cell};
 use std::io;
 use std::path::Path;
 
@@ -84,12 +84,12 @@ pub fn row(
     line
 }
 
-/// An axis value as a cell: numbers in Rust's shortest round-trip form, strings bare,
+/// An axis value as a cell: numbers as the measures' ([`number_cell`]), strings bare,
 /// arrays as `[a b c]`.
 fn value_cell(value: &toml::Value) -> String {
     match value {
         toml::Value::Integer(i) => i.to_string(),
-        toml::Value::Float(f) => f.to_string(),
+        toml::Value::Float(f) => number_cell(*f),
         toml::Value::String(s) => s.clone(),
         toml::Value::Boolean(b) => b.to_string(),
         toml::Value::Array(a) => format!(
