@@ -9,6 +9,7 @@ fn run(command: &str, args: &[&str]) -> Output {
     let exe = match command {
         "shake" => env!("CARGO_BIN_EXE_shake"),
         "whirl" => env!("CARGO_BIN_EXE_whirl"),
+        "web3d" => env!("CARGO_BIN_EXE_web3d"),
         _ => env!("CARGO_BIN_EXE_vibrate"),
     };
     Command::new(exe)
@@ -411,5 +412,32 @@ fn parameters_whose_frequency_overflows_are_refused() {
                 &["not finite", "mass", "gravity"],
             );
         }
+    }
+}
+
+#[test]
+fn an_absurd_gravity_on_the_3d_web_is_refused_up_front() {
+    // Gravity's pendulum rate √(|g|/ℓ₀) makes an absurd gravity an unbounded run: exit 2
+    // before anything runs (1e300 m/s² used to integrate until the solver gave up).
+    let dir = tempfile::tempdir().unwrap();
+    for (g, ode, engine) in [
+        ("1e300", "not finite", "not finite"),
+        ("1e150", "periods", "ω·dt"),
+    ] {
+        let f = scene_file(
+            dir.path(),
+            "heavy.toml",
+            &format!("motion = \"web3d\"\n[web3d]\ngravity = [0.0, 0.0, -{g}]\n"),
+        );
+        refused(
+            "web3d",
+            &["--scene", f.to_str().unwrap(), "--solver", "ode"],
+            &[ode],
+        );
+        refused(
+            "web3d",
+            &["--scene", f.to_str().unwrap(), "--solver", "engine"],
+            &[engine],
+        );
     }
 }

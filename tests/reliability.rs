@@ -802,9 +802,14 @@ fn a_full_disk_names_the_os_error_for_csv_and_mcap() {
 /// and the project's explanation, not a hang (gravity = 1e300 made the first step 0) or
 /// the solver's internals.
 #[test]
-fn solver_failures_are_explained_in_the_projects_words() {
+fn forces_beyond_the_solvers_reach_are_refused_before_the_run() {
+    // These gravities once hung the ODE (−1e300: a zero first step) or ended in a solver
+    // failure; gravity's pendulum rate √(|g|/ℓ₀) now makes both an unbounded run, refused up
+    // front (exit 2) within seconds. The driver's own explanation of a failure is checked by
+    // ode::tests::a_tolerance_the_solver_cannot_meet_fails_at_once_in_plain_words: no valid
+    // scene reaches it any more (gravity up to 1e14 m/s² runs; atol ≥ 1e-18 is met).
     let dir = tempfile::tempdir().unwrap();
-    for gravity in ["-1e300", "-1e30"] {
+    for (gravity, needle) in [("-1e300", "not finite"), ("-1e30", "periods")] {
         let scene = dir.path().join("g.toml");
         std::fs::write(
             &scene,
@@ -817,15 +822,13 @@ fn solver_failures_are_explained_in_the_projects_words() {
             &["--scene", "g.toml", "--solver", "ode", "--no-record"],
             Duration::from_secs(20),
         )
-        .expect("a solver failure must not hang");
+        .expect("must not hang");
         let stderr = stderr(&output);
-        assert_eq!(output.status.code(), Some(1), "{gravity}: {stderr}");
-        for needle in ["ode solver stopped", "raise run.atol", "gravity"] {
-            assert!(
-                stderr.contains(needle),
-                "{gravity}: lacks {needle:?}: {stderr}"
-            );
-        }
+        assert_eq!(output.status.code(), Some(2), "{gravity}: {stderr}");
+        assert!(
+            stderr.contains(needle),
+            "{gravity}: lacks {needle:?}: {stderr}"
+        );
         assert!(!stderr.contains("Invalid input"), "{stderr}");
     }
 }

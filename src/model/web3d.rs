@@ -136,10 +136,15 @@ impl Web3dLinear {
 }
 
 impl Web3dParams {
-    /// Upper bound on the strands' small-oscillation angular frequencies, rad/s:
-    /// √(Σk/m) ([`super::strand_frequency_bound`]).
+    /// Upper bound on the scene's angular frequencies, rad/s: the strands' √(Σk/m)
+    /// ([`super::strand_frequency_bound`]), or gravity's pendulum rate √(|g|/ℓ₀) over the
+    /// strands' natural length if that is faster — a few rad/s at 9.81 m/s², but the rate
+    /// that makes an absurd gravity (1e300 m/s²) an unbounded run, refused up front
+    /// ([`crate::motion::check_work`]) rather than an integration that cannot finish.
     pub fn fastest_frequency(&self) -> f64 {
+        let g = self.gravity.iter().map(|c| c * c).sum::<f64>().sqrt();
         super::strand_frequency_bound(self.mass, &self.stiffness)
+            .max((g / self.natural_length).sqrt())
     }
 
     /// A regular N-gon of anchors at radius ℓ₀ + a in the plane z = 0 — exactly the points
