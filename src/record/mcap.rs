@@ -26,7 +26,7 @@
 use super::view::{Fixed, ParameterValue, Pose};
 use super::{
     BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError, RecordedRun,
-    TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail,
+    TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail_into,
 };
 use crate::record::AtomicFile;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
@@ -43,6 +43,8 @@ use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::io::{Seek, Write};
 use std::path::Path;
+
+mod wire;
 
 /// The frame every scene entity is drawn in.
 pub const WORLD_FRAME: &str = "world";
@@ -61,6 +63,10 @@ pub fn write<S: Sample>(path: &Path, run: &RecordedRun<S>, log_hz: f64) -> Resul
     {
         let writer = WriteOptions::new()
             .compression(Some(Compression::Zstd))
+            // Level 1, not zstd's default 3: measured on the default whirl command's
+            // 17.6 MB of messages, level 3 took 26 ms, level 1 19 ms, for a file 2 %
+            // larger (1 MiB chunks, the crate's default).
+            .compression_level(ZSTD_LEVEL)
             // Single-threaded: identical bytes on every machine, and no extra threads on
             // a shared one.
             .compression_threads(0)
@@ -73,6 +79,9 @@ pub fn write<S: Sample>(path: &Path, run: &RecordedRun<S>, log_hz: f64) -> Resul
     }
     file.commit().map_err(io_error)
 }
+
+/// zstd level of the chunks (see [`write`]).
+const ZSTD_LEVEL: u32 = 1;
 
 /// Nanoseconds of a simulated time (≥ 0).
 fn nanos(t: f64) -> u64 {
@@ -99,6 +108,14 @@ fn stamp(t: f64) -> Stamp {
 fn timestamp(t: f64) -> Timestamp {
     let s = stamp(t);
     Timestamp::new(s.sec as u32, s.nsec as u32)
+}
+
+fn wire_stamp(t: f64) -> wire::Stamp {
+    let s = stamp(t);
+    wire::Stamp {
+        sec: s.sec as u32,
+        nsec: s.nsec as u32,
+    }
 }
 
 fn vector(p: [f64; 3]) -> Vector3 {
@@ -380,7 +397,20 @@ struct McapOut<W: Write + Seek> {
     writer: Writer<W>,
     sequence: BTreeMap<u16, u32>,
     tf_channel: u16,
+    /// The message being encoded; reused for every message.
     buffer: Vec<u8>,
+    /// The drawing of the sample being written; reused for every sample.
+    scratch: Scratch,
+}
+
+/// Buffers of one sample's drawing, kept between samples so writing one allocates
+/// nothing.
+#[derive(Default)]
+struct Scratch {
+    trail: Vec<[f64; 3]>,
+    legs: Vec<[f64; 3]>,
+    strands: Vec<[f64; 3]>,
+    strand_colors: Vec<[u8; 4]>,
 }
 
 /// One solver's logged samples and channels, and how far they are written.
@@ -390,6 +420,31 @@ struct Stream<'a, S: Sample> {
     scene_channel: u16,
     state_channel: u16,
     cursor: usize,
+    /// Names used in every message of the solver, made once.
+    names: SolverNames,
+}
+
+/// The solver's scene entity ids and body frame.
+struct SolverNames {
+    body: String,
+    legs: String,
+    strands: String,
+    pivot: String,
+    trail: String,
+    body_frame: String,
+}
+
+impl SolverNames {
+    fn new(solver: &str) -> Self {
+        Self {
+            body: format!("{solver}/body"),
+            legs: format!("{solver}/legs"),
+            strands: format!("{solver}/strands"),
+            pivot: format!("{solver}/pivot"),
+            trail: format!("{solver}/trail"),
+            body_frame: format!("{solver}_body"),
+        }
+    }
 }
 
 impl<S: Sample> Stream<'_, S> {
@@ -406,6 +461,7 @@ impl<W: Write + Seek> McapOut<W> {
             sequence: BTreeMap::new(),
             tf_channel: 0,
             buffer: Vec::new(),
+            scratch: Scratch::default(),
         }
     }
 
@@ -452,6 +508,12 @@ impl<W: Write + Seek> McapOut<W> {
         let header = self.header(channel, t);
         self.buffer.clear();
         serde_json::to_writer(&mut self.buffer, message).expect("messages serialise to JSON");
+        self.writer.write_to_known_channel(&header, &self.buffer)
+    }
+
+    /// Send the message in `self.buffer`.
+    fn send_buffer(&mut self, channel: u16, t: f64) -> ::mcap::McapResult<()> {
+        let header = self.header(channel, t);
         self.writer.write_to_known_channel(&header, &self.buffer)
     }
 
@@ -503,6 +565,7 @@ impl<W: Write + Seek> McapOut<W> {
                 scene_channel,
                 state_channel,
                 cursor: 0,
+                names: SolverNames::new(solver),
             });
         }
         let error = run.position_error();
@@ -532,7 +595,7 @@ impl<W: Write + Seek> McapOut<W> {
             match (next, error_next) {
                 (None, None) => break,
                 (Some((s, t)), e) if e.is_none_or(|te| t <= te) => {
-                    self.write_sample(run, &streams[s], &nodes, max_tension)?;
+                    self.write_sample(run, &streams[s], &nodes, &fixed, max_tension)?;
                     streams[s].cursor += 1;
                 }
                 _ => {
@@ -564,30 +627,38 @@ impl<W: Write + Seek> McapOut<W> {
         run: &RecordedRun<S>,
         stream: &Stream<S>,
         nodes: &[Node],
+        fixed: &Fixed,
         max_tension: f64,
     ) -> ::mcap::McapResult<()> {
         let trajectory = stream.trajectory;
-        let solver = trajectory.solver.name();
         let (i, k) = (stream.cursor, stream.indices[stream.cursor]);
         let sample = &trajectory.samples[k];
         let t = sample.time();
         let pose = run.view.pose(sample);
-        self.send_typed(
-            self.tf_channel,
-            t,
-            &FrameTransform {
-                timestamp: Some(timestamp(t)),
-                parent_frame_id: WORLD_FRAME.to_string(),
-                child_frame_id: format!("{solver}_body"),
-                translation: Some(vector(pose.body)),
-                rotation: Some(IDENTITY),
-            },
-        )?;
-        let path = trail(trajectory, &stream.indices, i);
+        let names = &stream.names;
+        self.buffer.clear();
+        wire::frame_transform(
+            &mut self.buffer,
+            wire_stamp(t),
+            WORLD_FRAME,
+            &names.body_frame,
+            pose.body,
+        );
+        self.send_buffer(self.tf_channel, t)?;
+        trail_into(trajectory, &stream.indices, i, &mut self.scratch.trail);
         let ghost = run.is_ghost(trajectory.solver);
-        let fixed = run.view.fixed();
-        let update = solver_scene(solver, t, &pose, &path, &fixed, ghost, max_tension);
-        self.send_typed(stream.scene_channel, t, &update)?;
+        self.buffer.clear();
+        solver_scene(
+            &mut self.buffer,
+            &mut self.scratch,
+            names,
+            t,
+            &pose,
+            fixed,
+            ghost,
+            max_tension,
+        );
+        self.send_buffer(stream.scene_channel, t)?;
         let values = series_values(run.view, sample);
         self.send(
             stream.state_channel,
@@ -686,91 +757,100 @@ fn fixed_scene(fixed: &Fixed) -> SceneUpdate {
     }
 }
 
+/// The `foxglove.SceneUpdate` of one sample, appended to `buf`: body, legs, strands
+/// coloured by tension, pivot and the trail in `scratch.trail` (drawn from two points on).
+#[allow(clippy::too_many_arguments)]
 fn solver_scene(
-    solver: &str,
+    buf: &mut Vec<u8>,
+    scratch: &mut Scratch,
+    names: &SolverNames,
     t: f64,
     pose: &Pose,
-    path: &[[f64; 3]],
     fixed: &Fixed,
     ghost: bool,
     max_tension: f64,
-) -> SceneUpdate {
+) {
+    use wire::{Entity, Line, Sphere};
+    // line_primitive::Type as numbers.
+    let (strip, list) = (
+        line_primitive::Type::LineStrip as i32,
+        line_primitive::Type::LineList as i32,
+    );
     let r = fixed.body_radius;
     let tint = |c: [u8; 4]| if ghost { GHOST_COLOR } else { c };
-    let mut entities = vec![entity(
-        t,
-        &format!("{solver}/body"),
-        vec![sphere(pose.body, r, tint(BODY_COLOR))],
-        Vec::new(),
-    )];
+    let timestamp = wire_stamp(t);
+    let entity = |id, spheres, lines| Entity {
+        timestamp,
+        frame_id: WORLD_FRAME,
+        id,
+        spheres,
+        lines,
+    };
+    let Scratch {
+        trail,
+        legs,
+        strands,
+        strand_colors,
+    } = scratch;
+    legs.clear();
+    legs.extend(pose.legs.iter().flat_map(|l| [l[0], l[1]]));
+    strands.clear();
+    strands.extend(pose.strands.iter().flat_map(|s| [s.anchor, s.end]));
+    strand_colors.clear();
+    strand_colors.extend(pose.strands.iter().flat_map(|s| {
+        let c = tint(tension_color(s.tension, max_tension));
+        [c, c]
+    }));
+
+    let body = [Sphere {
+        centre: pose.body,
+        radius: r,
+        color: tint(BODY_COLOR),
+    }];
+    let leg_lines = [Line {
+        kind: list,
+        points: legs,
+        thickness: 0.3 * r,
+        color: tint(LEG_COLOR),
+        colors: &[],
+    }];
+    let strand_lines = [Line {
+        kind: list,
+        points: strands,
+        thickness: 0.2 * r,
+        color: tint(BODY_COLOR),
+        colors: strand_colors,
+    }];
+    let pivot = pose.pivot.map(|p| {
+        [Sphere {
+            centre: p,
+            radius: 0.5 * r,
+            color: PIVOT_COLOR,
+        }]
+    });
+    let trail_lines = [Line {
+        kind: strip,
+        points: trail,
+        thickness: 0.15 * r,
+        color: tint(TRAIL_COLOR),
+        colors: &[],
+    }];
+
+    let mut entities = Vec::with_capacity(5);
+    entities.push(entity(&names.body, &body, &[]));
     if !pose.legs.is_empty() {
-        let points: Vec<[f64; 3]> = pose.legs.iter().flat_map(|l| [l[0], l[1]]).collect();
-        entities.push(entity(
-            t,
-            &format!("{solver}/legs"),
-            Vec::new(),
-            vec![line(
-                line_primitive::Type::LineList,
-                &points,
-                0.3 * r,
-                tint(LEG_COLOR),
-                &[],
-            )],
-        ));
+        entities.push(entity(&names.legs, &[], &leg_lines));
     }
     if !pose.strands.is_empty() {
-        let points: Vec<[f64; 3]> = pose
-            .strands
-            .iter()
-            .flat_map(|s| [s.anchor, s.end])
-            .collect();
-        let colors: Vec<[u8; 4]> = pose
-            .strands
-            .iter()
-            .flat_map(|s| {
-                let c = tint(tension_color(s.tension, max_tension));
-                [c, c]
-            })
-            .collect();
-        entities.push(entity(
-            t,
-            &format!("{solver}/strands"),
-            Vec::new(),
-            vec![line(
-                line_primitive::Type::LineList,
-                &points,
-                0.2 * r,
-                tint(BODY_COLOR),
-                &colors,
-            )],
-        ));
+        entities.push(entity(&names.strands, &[], &strand_lines));
     }
-    if let Some(pivot) = pose.pivot {
-        entities.push(entity(
-            t,
-            &format!("{solver}/pivot"),
-            vec![sphere(pivot, 0.5 * r, PIVOT_COLOR)],
-            Vec::new(),
-        ));
+    if let Some(pivot) = &pivot {
+        entities.push(entity(&names.pivot, pivot, &[]));
     }
-    if path.len() >= 2 {
-        entities.push(entity(
-            t,
-            &format!("{solver}/trail"),
-            Vec::new(),
-            vec![line(
-                line_primitive::Type::LineStrip,
-                path,
-                0.15 * r,
-                tint(TRAIL_COLOR),
-                &[],
-            )],
-        ));
+    if trail.len() >= 2 {
+        entities.push(entity(&names.trail, &[], &trail_lines));
     }
-    SceneUpdate {
-        deletions: Vec::new(),
-        entities,
-    }
+    wire::scene_update(buf, &entities);
 }
 
 /// A Foxglove layout for the recordings of `run` (Foxglove's *Import layout* file): a 3D

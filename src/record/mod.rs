@@ -537,22 +537,34 @@ pub const TRAIL_POINTS: usize = 50;
 /// The trail behind logged sample `i` of `indices`: the body's positions over the last
 /// [`TRAIL_SECONDS`], at most [`TRAIL_POINTS`] of them, oldest first.
 pub fn trail<S: Sample>(trajectory: &Trajectory<S>, indices: &[usize], i: usize) -> Vec<[f64; 3]> {
+    let mut points = Vec::new();
+    trail_into(trajectory, indices, i, &mut points);
+    points
+}
+
+/// [`trail`] into `points` (cleared first), so a writer can reuse one buffer for every
+/// sample.
+pub fn trail_into<S: Sample>(
+    trajectory: &Trajectory<S>,
+    indices: &[usize],
+    i: usize,
+    points: &mut Vec<[f64; 3]>,
+) {
     let k = indices[i];
     let t = trajectory.samples[k].time();
-    let first = indices[..=i]
-        .iter()
-        .rposition(|&j| t - trajectory.samples[j].time() > TRAIL_SECONDS)
-        .map_or(0, |p| p + 1);
+    // Sample times rise with the index, so the samples older than the trail form a prefix:
+    // a binary search finds its end (a backward scan cost ~200 steps per logged sample).
+    let first = indices[..=i].partition_point(|&j| t - trajectory.samples[j].time() > TRAIL_SECONDS);
     let span = &indices[first..=i];
     let step = span.len().div_ceil(TRAIL_POINTS).max(1);
-    let mut points: Vec<[f64; 3]> = span
-        .iter()
-        .rev()
-        .step_by(step)
-        .map(|&j| trajectory.samples[j].position())
-        .collect();
+    points.clear();
+    points.extend(
+        span.iter()
+            .rev()
+            .step_by(step)
+            .map(|&j| trajectory.samples[j].position()),
+    );
     points.reverse();
-    points
 }
 
 /// Where and how a run is recorded (the CLI's `--rrd`, `--mcap`, `--spawn`, `--connect`,

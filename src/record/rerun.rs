@@ -284,7 +284,7 @@ fn log_run<S: Sample>(
             "plots/error/position",
             &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
         )?;
-        for block in kept.chunks(ROWS_PER_CHUNK) {
+        for block in kept.chunks(SERIES_ROWS_PER_CHUNK) {
             let times = block.iter().map(|&i| primary.samples[error[i].0].time());
             rec.send_columns(
                 "plots/error/position",
@@ -367,8 +367,8 @@ fn log_series<S: Sample>(
             path.as_str(),
             &SeriesLines::new().with_names([format!("{label} ({solver})")]),
         )?;
-        for start in (0..indices.len()).step_by(ROWS_PER_CHUNK) {
-            let end = (start + ROWS_PER_CHUNK).min(indices.len());
+        for start in (0..indices.len()).step_by(SERIES_ROWS_PER_CHUNK) {
+            let end = (start + SERIES_ROWS_PER_CHUNK).min(indices.len());
             rec.send_columns(
                 path.as_str(),
                 time_columns(trajectory, &indices[start..end]),
@@ -379,11 +379,20 @@ fn log_series<S: Sample>(
     Ok(())
 }
 
-/// Rows per `send_columns` call. Reading cost grows faster than linearly with a chunk's
-/// rows: one chunk per entity for a long run made `rerun rrd verify` take 8.5 min
-/// (77 000 rows); for the default whirl, 512-row chunks verify in 1.5 s, 128-row ones in
-/// 0.4 s at +30 % file size.
-const ROWS_PER_CHUNK: usize = 128;
+/// Rows per `send_columns` call of the 3D drawing. Reading cost grows faster than
+/// linearly with a scene chunk's rows: one chunk per entity for a long run made `rerun rrd
+/// verify` take 8.5 min (77 000 rows); for the default whirl command, 128-row scene chunks
+/// verify in 1.2 s, 256-row ones in 2.0 s, 512-row ones in 3.6 s. Writing costs the other
+/// way: the .rrd of the default whirl command took 98 ms at 128 rows, 81 ms at 256 and
+/// 60 ms at 512 (`benches/record.rs`, `whirl-command/record-rrd`). 256 halves the scene's
+/// chunks for most of the gain of the command's recording (both files in parallel).
+const SCENE_ROWS_PER_CHUNK: usize = 256;
+
+/// Rows per `send_columns` call of a plotted series: a scalar row is ~44 bytes, so 4096
+/// rows (the viewer's own compaction target, `ChunkStoreConfig::DEFAULT.chunk_max_rows`)
+/// stay within its 384 KiB chunk limit. Verifying is as fast as with 128-row chunks (the
+/// slow reading is the scene's) and the default whirl command's .rrd is 15 % smaller.
+const SERIES_ROWS_PER_CHUNK: usize = 4096;
 
 /// The 3D drawing, one row per logged sample, sent as columns: a row at a time through
 /// `log` cost ~40 µs per sample (the batcher and per-row serialisation), columns a few.
@@ -395,11 +404,31 @@ fn log_scene<S: Sample>(
     indices: &[usize],
     max_tension: f64,
 ) -> Result<(), ::rerun::RecordingStreamError> {
-    for start in (0..indices.len()).step_by(ROWS_PER_CHUNK) {
-        let end = (start + ROWS_PER_CHUNK).min(indices.len());
-        log_scene_rows(rec, run, trajectory, indices, start..end, max_tension)?;
+    let mut statics = StaticsLogged::default();
+    for start in (0..indices.len()).step_by(SCENE_ROWS_PER_CHUNK) {
+        let end = (start + SCENE_ROWS_PER_CHUNK).min(indices.len());
+        log_scene_rows(
+            rec,
+            run,
+            trajectory,
+            indices,
+            start..end,
+            max_tension,
+            &mut statics,
+        )?;
     }
     Ok(())
+}
+
+/// Which entities of a solver's drawing have had their static radii and colours logged:
+/// once each is enough (static data has no time), where re-logging them with every block
+/// of rows cost a `log` call per entity and block.
+#[derive(Default)]
+struct StaticsLogged {
+    body: bool,
+    legs: bool,
+    pivot: bool,
+    trail: bool,
 }
 
 /// Rows `rows` of `indices` of the 3D drawing.
@@ -410,6 +439,7 @@ fn log_scene_rows<S: Sample>(
     all: &[usize],
     rows: std::ops::Range<usize>,
     max_tension: f64,
+    statics: &mut StaticsLogged,
 ) -> Result<(), ::rerun::RecordingStreamError> {
     let solver = trajectory.solver.name();
     let ghost = run.is_ghost(trajectory.solver);
@@ -450,12 +480,14 @@ fn log_scene_rows<S: Sample>(
     }
 
     let body_path = format!("{base}/body");
-    rec.log_static(
-        body_path.as_str(),
-        &Points3D::update_fields()
-            .with_radii([radius])
-            .with_colors([tint(BODY_COLOR)]),
-    )?;
+    if !std::mem::replace(&mut statics.body, true) {
+        rec.log_static(
+            body_path.as_str(),
+            &Points3D::update_fields()
+                .with_radii([radius])
+                .with_colors([tint(BODY_COLOR)]),
+        )?;
+    }
     rec.send_columns(
         body_path.as_str(),
         time_columns(trajectory, indices),
@@ -465,12 +497,14 @@ fn log_scene_rows<S: Sample>(
     )?;
     if !legs.is_empty() {
         let path = format!("{base}/legs");
-        rec.log_static(
-            path.as_str(),
-            &LineStrips3D::update_fields()
-                .with_radii([0.15 * radius])
-                .with_colors([tint(LEG_COLOR)]),
-        )?;
+        if !std::mem::replace(&mut statics.legs, true) {
+            rec.log_static(
+                path.as_str(),
+                &LineStrips3D::update_fields()
+                    .with_radii([0.15 * radius])
+                    .with_colors([tint(LEG_COLOR)]),
+            )?;
+        }
         rec.send_columns(
             path.as_str(),
             time_columns(trajectory, indices),
@@ -491,12 +525,14 @@ fn log_scene_rows<S: Sample>(
     }
     if !pivots.is_empty() {
         let path = format!("{base}/pivot");
-        rec.log_static(
-            path.as_str(),
-            &Points3D::update_fields()
-                .with_radii([0.5 * radius])
-                .with_colors([PIVOT_COLOR]),
-        )?;
+        if !std::mem::replace(&mut statics.pivot, true) {
+            rec.log_static(
+                path.as_str(),
+                &Points3D::update_fields()
+                    .with_radii([0.5 * radius])
+                    .with_colors([PIVOT_COLOR]),
+            )?;
+        }
         rec.send_columns(
             path.as_str(),
             time_columns(trajectory, &pivot_rows),
@@ -506,12 +542,14 @@ fn log_scene_rows<S: Sample>(
         )?;
     }
     let path = format!("{base}/trail");
-    rec.log_static(
-        path.as_str(),
-        &LineStrips3D::update_fields()
-            .with_radii([0.1 * radius])
-            .with_colors([tint(TRAIL_COLOR)]),
-    )?;
+    if !std::mem::replace(&mut statics.trail, true) {
+        rec.log_static(
+            path.as_str(),
+            &LineStrips3D::update_fields()
+                .with_radii([0.1 * radius])
+                .with_colors([tint(TRAIL_COLOR)]),
+        )?;
+    }
     rec.send_columns(
         path.as_str(),
         time_columns(trajectory, indices),
