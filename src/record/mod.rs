@@ -554,7 +554,8 @@ pub fn trail_into<S: Sample>(
     let t = trajectory.samples[k].time();
     // Sample times rise with the index, so the samples older than the trail form a prefix:
     // a binary search finds its end (a backward scan cost ~200 steps per logged sample).
-    let first = indices[..=i].partition_point(|&j| t - trajectory.samples[j].time() > TRAIL_SECONDS);
+    let first =
+        indices[..=i].partition_point(|&j| t - trajectory.samples[j].time() > TRAIL_SECONDS);
     let span = &indices[first..=i];
     let step = span.len().div_ceil(TRAIL_POINTS).max(1);
     points.clear();
