@@ -49,6 +49,24 @@ fn scalars(chunks: &[Chunk], entity: &str) -> Vec<(i64, f64)> {
     values
 }
 
+/// Every instance of an entity's scalars per `sim_time`, in time order.
+fn instances(chunks: &[Chunk], entity: &str) -> Vec<(i64, Vec<f64>)> {
+    let component = rerun::Scalars::descriptor_scalars().component;
+    let mut values = Vec::new();
+    for chunk in chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == entity)
+    {
+        let times = chunk.iter_component_indices("sim_time".into(), component);
+        let data = chunk.iter_component::<rerun::components::Scalar>(component);
+        for ((time, _), batch) in times.zip(data) {
+            values.push((time.as_i64(), batch.iter().map(|v| v.0.0).collect()));
+        }
+    }
+    values.sort_by_key(|v| v.0);
+    values
+}
+
 #[test]
 fn whirl_rrd_holds_the_scene_plots_and_the_trajectory_values() {
     let scene = whirl_scene(3.0);
@@ -163,7 +181,7 @@ fn shake_and_vibrate_rrds_hold_strands_and_tensions() {
         "/world/web/anchors",
         "/world/ode/strands",
         "/world/ode/legs",
-        "/plots/ode/tension/upper",
+        "/plots/ode/tension",
         "/plots/ode/energy",
     ] {
         assert!(
@@ -187,12 +205,16 @@ fn shake_and_vibrate_rrds_hold_strands_and_tensions() {
     )
     .unwrap();
     let chunks = read_chunks(&path);
-    let tension = scalars(&chunks, "/plots/ode/tension/strand_1");
+    // The tensions are one entity with an instance per strand, in strand order.
+    let tension = instances(&chunks, "/plots/ode/tension");
     let webdyn::model::vibrate::Web::Strands(web) = &vibrate.web else {
         panic!("default vibrate web has strands");
     };
     let s = &trajectory.samples[0];
-    assert_eq!(tension[0].1, web.tension(0, s.x, s.y));
+    assert_eq!(tension[0].1.len(), web.strand_count());
+    for (j, value) in tension[0].1.iter().enumerate() {
+        assert_eq!(*value, web.tension(j, s.x, s.y), "strand {j}");
+    }
 }
 
 #[test]

@@ -4,7 +4,8 @@
 //! - `world` — the 3D scene, z up: `world/web/anchors`, `world/pivot_circle`, `world/hoop`
 //!   (static), and per solver `world/<solver>/{body,legs,strands,trail,pivot}`;
 //! - `plots/<solver>/state/<column>`, `plots/<solver>/{energy|jacobi}`,
-//!   `plots/<solver>/tension/<strand>`, `plots/error/position` — time series;
+//!   `plots/<solver>/tension` (one instance per strand), `plots/error/position` — time
+//!   series;
 //! - `parameters` — the scene as a markdown table; `run/end` — how the run ended.
 //!
 //! Timelines: `sim_time` (the sample's simulated time, s) and `step` (the sample index).
@@ -321,10 +322,18 @@ fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
         .into_iter()
         .map(|plot| {
             // Explicit paths: entity path filters have no `*` for one level.
-            let contents = plot.lines.iter().map(|line| match line {
-                PlotLine::Series { solver, name } => format!("/plots/{solver}/{name}"),
-                PlotLine::PositionError => "/plots/error/position".to_string(),
-            });
+            let mut contents: Vec<String> = Vec::new();
+            for line in &plot.lines {
+                let path = match line {
+                    PlotLine::Series { solver, name } => {
+                        format!("/plots/{solver}/{}", series_entity(name))
+                    }
+                    PlotLine::PositionError => "/plots/error/position".to_string(),
+                };
+                if !contents.contains(&path) {
+                    contents.push(path);
+                }
+            }
             TimeSeriesView::new(plot.title)
                 .with_contents(contents)
                 .into()
@@ -469,7 +478,21 @@ fn time_columns<S: Sample>(trajectory: &Trajectory<S>, indices: &[usize]) -> [Ti
     ]
 }
 
-/// Every series as one column each: far cheaper than a row per sample.
+/// The entity a plotted series is logged to, below `plots/<solver>/`: the strand tensions
+/// (`tension/<strand>`) share one entity `tension`, one instance per strand, so the file
+/// has a fixed number of entities whatever the strand count. One entity per strand made
+/// memory grow with the square of the strands (rerun's .rrd footer keeps a column per
+/// entity and component for every chunk: 264 MB for 1000 strands and 51 samples).
+pub fn series_entity(name: &str) -> &str {
+    if name.starts_with("tension/") {
+        "tension"
+    } else {
+        name
+    }
+}
+
+/// Every series as one column each: far cheaper than a row per sample. Series sharing an
+/// entity ([`series_entity`]) are its instances, in the view's order, each named.
 fn log_series<S: Sample>(
     rec: &RecordingStream,
     run: &RecordedRun<S>,
@@ -482,19 +505,31 @@ fn log_series<S: Sample>(
         .iter()
         .map(|&k| series_values(run.view, &trajectory.samples[k]))
         .collect();
+    // Entities in the order of their first series, with the columns each holds.
+    let mut entities: Vec<(&str, Vec<usize>)> = Vec::new();
     for (c, name) in names.iter().enumerate() {
-        let path = format!("plots/{solver}/{name}");
-        let label = name.rsplit('/').next().unwrap_or(name);
-        rec.log_static(
-            path.as_str(),
-            &SeriesLines::new().with_names([format!("{label} ({solver})")]),
-        )?;
+        let entity = series_entity(name);
+        match entities.iter_mut().find(|(e, _)| *e == entity) {
+            Some((_, columns)) => columns.push(c),
+            None => entities.push((entity, vec![c])),
+        }
+    }
+    for (entity, columns) in &entities {
+        let path = format!("plots/{solver}/{entity}");
+        let labels = columns.iter().map(|&c| {
+            let label = names[c].rsplit('/').next().unwrap_or(&names[c]);
+            format!("{label} ({solver})")
+        });
+        rec.log_static(path.as_str(), &SeriesLines::new().with_names(labels))?;
         for start in (0..indices.len()).step_by(SERIES_ROWS_PER_CHUNK) {
             let end = (start + SERIES_ROWS_PER_CHUNK).min(indices.len());
+            let values = rows[start..end]
+                .iter()
+                .flat_map(|r| columns.iter().map(move |&c| r[c]));
             rec.send_columns(
                 path.as_str(),
                 time_columns(trajectory, &indices[start..end]),
-                Scalars::new(rows[start..end].iter().map(|r| r[c])).columns_of_unit_batches()?,
+                Scalars::new(values).columns(std::iter::repeat_n(columns.len(), end - start))?,
             )?;
         }
     }

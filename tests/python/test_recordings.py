@@ -21,11 +21,11 @@ COMMANDS = list(RUNS)
 ENTITIES = {
     "shake": ["/world/web/anchors", "/world/ode/strands", "/world/ode/legs",
               "/plots/ode/state/x", "/plots/ode/state/phi", "/plots/ode/energy",
-              "/plots/ode/tension/upper"],
+              "/plots/ode/tension"],
     "whirl": ["/world/pivot_circle", "/world/ode/pivot", "/world/ode/legs",
               "/plots/ode/state/theta", "/plots/ode/state/zeta", "/plots/ode/jacobi"],
     "vibrate": ["/world/web/anchors", "/world/ode/strands", "/plots/ode/state/x",
-                "/plots/ode/state/y", "/plots/ode/energy", "/plots/ode/tension/strand_1"],
+                "/plots/ode/state/y", "/plots/ode/energy", "/plots/ode/tension"],
 }
 COMMON_ENTITIES = ["/world", "/world/ode/body", "/world/ode/trail", "/parameters",
                    "/run/ode/end"]

@@ -84,9 +84,17 @@ class Word:
     line: tuple[int, int, int]
 
 
-def ocr_words(png: Path, scale: int = 3) -> list[Word]:
-    """Words tesseract reads in the screenshot, with their positions in screenshot pixels.
-    The viewer's fonts are small: the image is enlarged first."""
+def ocr_words(png: Path) -> list[Word]:
+    """Words tesseract reads in the screenshot, with their positions in screenshot pixels:
+    the reading at the enlargement where tesseract finds the most words. The viewer's fonts
+    are small, so the image is enlarged first; tesseract's page segmentation sometimes
+    fails on one enlargement of a screenshot it reads well at another (a vibrate
+    screenshot gave 22 garbled words at 3x and 144 with every view title at 2x)."""
+    return max((ocr_words_at(png, scale) for scale in (3, 2, 4)), key=len)
+
+
+def ocr_words_at(png: Path, scale: int) -> list[Word]:
+    """Words tesseract reads in the screenshot enlarged `scale` times."""
     from PIL import Image
 
     image = Image.open(png).convert("L")
