@@ -32,7 +32,7 @@ fn varint(buf: &mut Vec<u8>, mut v: u64) {
 
 fn varint_len(v: u64) -> usize {
     // 1 byte per 7 bits, at least one.
-    ((64 - (v | 1).leading_zeros() as usize) + 6) / 7
+    (64 - (v | 1).leading_zeros() as usize).div_ceil(7)
 }
 
 /// A proto3 `double`: left out when zero (prost compares with `!= 0.0`, so -0.0 is left
