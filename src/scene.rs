@@ -441,16 +441,20 @@ fn parse(file: &Path, text: &str) -> Result<RawScene, SceneError> {
     toml::from_str::<RawScene>(text).map_err(|e| SceneError {
         origin: file.display().to_string(),
         key: String::new(),
-        // The parser echoes the offending line: cap each line so a 2 MB key does not
-        // become megabytes of stderr.
-        message: e
-            .to_string()
-            .trim_end()
-            .lines()
-            .map(|line| crate::cli::cap_echo(line, crate::cli::ECHO_LIMIT))
-            .collect::<Vec<_>>()
-            .join("\n  "),
+        message: toml_message(&e),
     })
+}
+
+/// A TOML parse error as a message. The parser echoes the offending line: each line is
+/// capped so a 2 MB key does not become megabytes of stderr.
+pub(crate) fn toml_message(error: &toml::de::Error) -> String {
+    error
+        .to_string()
+        .trim_end()
+        .lines()
+        .map(|line| crate::cli::cap_echo(line, crate::cli::ECHO_LIMIT))
+        .collect::<Vec<_>>()
+        .join("\n  ")
 }
 
 /// Largest scene file read, bytes. The biggest scene in the repository is a few hundred
@@ -458,8 +462,9 @@ fn parse(file: &Path, text: &str) -> Result<RawScene, SceneError> {
 /// reading without end.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 
-/// Read a scene file of at most [`MAX_SCENE_BYTES`].
-fn read_limited(path: &Path) -> Result<String, SceneError> {
+/// Read the text file at `path` (`what` it is, for messages: a scene file, a sweep spec) of
+/// at most [`MAX_SCENE_BYTES`], so `/dev/zero` is refused instead of read without end.
+pub(crate) fn read_text_file(path: &Path, what: &str) -> Result<String, SceneError> {
     use std::io::Read;
     let error = |message: String| SceneError {
         origin: path.display().to_string(),
@@ -469,14 +474,14 @@ fn read_limited(path: &Path) -> Result<String, SceneError> {
     let mut bytes = Vec::new();
     std::fs::File::open(path)
         .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|e| error(format!("cannot read the scene file: {e}")))?;
+        .map_err(|e| error(format!("cannot read the {what}: {e}")))?;
     if bytes.len() as u64 > MAX_SCENE_BYTES {
         return Err(error(format!(
-            "larger than the {MAX_SCENE_BYTES}-byte (1 MiB) limit for a scene file"
+            "larger than the {MAX_SCENE_BYTES}-byte (1 MiB) limit for a {what}"
         )));
     }
     String::from_utf8(bytes)
-        .map_err(|e| error(format!("cannot read the scene file: not UTF-8 text ({e})")))
+        .map_err(|e| error(format!("cannot read the {what}: not UTF-8 text ({e})")))
 }
 
 /// Whether a scene's `name` is a plain file name: not empty, no path separator or NUL,
@@ -494,7 +499,7 @@ fn read(file: Option<&Path>, text: Option<&str>, motion: Motion) -> Result<RawSc
     };
     let raw = match text {
         Some(text) => parse(path, text)?,
-        None => parse(path, &read_limited(path)?)?,
+        None => parse(path, &read_text_file(path, "scene file")?)?,
     };
     let origin = path.display().to_string();
     if let Some(name) = &raw.name
@@ -611,16 +616,9 @@ pub fn load_shake(file: Option<&Path>, overrides: &Overrides) -> Result<ShakeSce
     load_shake_from(file, None, overrides)
 }
 
-/// [`load_shake`] from the scene's text, `origin` naming it in errors.
-pub fn load_shake_text(
-    origin: &Path,
-    text: &str,
-    overrides: &Overrides,
-) -> Result<ShakeScene, SceneError> {
-    load_shake_from(Some(origin), Some(text), overrides)
-}
-
-fn load_shake_from(
+/// [`load_shake`] from `file`, or from `text` (a sweep's point) with `file` naming it in
+/// errors.
+pub fn load_shake_from(
     file: Option<&Path>,
     text: Option<&str>,
     overrides: &Overrides,
@@ -728,16 +726,9 @@ pub fn load_whirl(file: Option<&Path>, overrides: &Overrides) -> Result<WhirlSce
     load_whirl_from(file, None, overrides)
 }
 
-/// [`load_whirl`] from the scene's text, `origin` naming it in errors.
-pub fn load_whirl_text(
-    origin: &Path,
-    text: &str,
-    overrides: &Overrides,
-) -> Result<WhirlScene, SceneError> {
-    load_whirl_from(Some(origin), Some(text), overrides)
-}
-
-fn load_whirl_from(
+/// [`load_whirl`] from `file`, or from `text` (a sweep's point) with `file` naming it in
+/// errors.
+pub fn load_whirl_from(
     file: Option<&Path>,
     text: Option<&str>,
     overrides: &Overrides,
@@ -809,16 +800,9 @@ pub fn load_vibrate(
     load_vibrate_from(file, None, overrides)
 }
 
-/// [`load_vibrate`] from the scene's text, `origin` naming it in errors.
-pub fn load_vibrate_text(
-    origin: &Path,
-    text: &str,
-    overrides: &Overrides,
-) -> Result<VibrateScene, SceneError> {
-    load_vibrate_from(Some(origin), Some(text), overrides)
-}
-
-fn load_vibrate_from(
+/// [`load_vibrate`] from `file`, or from `text` (a sweep's point) with `file` naming it in
+/// errors.
+pub fn load_vibrate_from(
     file: Option<&Path>,
     text: Option<&str>,
     overrides: &Overrides,
@@ -1107,16 +1091,9 @@ pub fn load_web3d(file: Option<&Path>, overrides: &Overrides) -> Result<Web3dSce
     load_web3d_from(file, None, overrides)
 }
 
-/// [`load_web3d`] from the scene's text, `origin` naming it in errors.
-pub fn load_web3d_text(
-    origin: &Path,
-    text: &str,
-    overrides: &Overrides,
-) -> Result<Web3dScene, SceneError> {
-    load_web3d_from(Some(origin), Some(text), overrides)
-}
-
-fn load_web3d_from(
+/// [`load_web3d`] from `file`, or from `text` (a sweep's point) with `file` naming it in
+/// errors.
+pub fn load_web3d_from(
     file: Option<&Path>,
     text: Option<&str>,
     overrides: &Overrides,

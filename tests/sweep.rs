@@ -360,9 +360,9 @@ fn slurm_scripts_run_the_shards_and_merge_after_them() {
 #[test]
 fn a_polar_start_is_the_cartesian_start_it_names() {
     let origin = Path::new("polar.toml");
-    let scene = webdyn::scene::load_vibrate_text(
-        origin,
-        "[vibrate]\nstart = { radius = 0.03, angle_deg = 30.0, speed = 0.1 }\n",
+    let scene = webdyn::scene::load_vibrate_from(
+        Some(origin),
+        Some("[vibrate]\nstart = { radius = 0.03, angle_deg = 30.0, speed = 0.1 }\n"),
         &webdyn::scene::Overrides::default(),
     )
     .unwrap();

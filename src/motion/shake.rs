@@ -88,7 +88,7 @@ impl Motion for ShakeScene {
         scene::load_shake(file, overrides)
     }
     fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
-        scene::load_shake_text(origin, text, &Overrides::default())
+        scene::load_shake_from(Some(origin), Some(text), &Overrides::default())
     }
     fn measure(&self, name: &str, runs: &Runs<ShakeSample>) -> Measure {
         let p = &self.params;

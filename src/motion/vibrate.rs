@@ -68,7 +68,7 @@ impl Motion for VibrateScene {
         scene::load_vibrate(file, overrides)
     }
     fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
-        scene::load_vibrate_text(origin, text, &Overrides::default())
+        scene::load_vibrate_from(Some(origin), Some(text), &Overrides::default())
     }
     fn measure(&self, name: &str, runs: &Runs<VibrateSample>) -> Measure {
         let axis_frequency = |i: usize| match &self.web {

@@ -69,7 +69,7 @@ impl Motion for Web3dScene {
         scene::load_web3d(file, overrides)
     }
     fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
-        scene::load_web3d_text(origin, text, &Overrides::default())
+        scene::load_web3d_from(Some(origin), Some(text), &Overrides::default())
     }
     fn measure(&self, name: &str, runs: &Runs<Web3dSample>) -> Measure {
         let linear = self.params.linearise(self.initial.phi);

@@ -80,7 +80,7 @@ impl Motion for WhirlScene {
         scene::load_whirl(file, overrides)
     }
     fn load_text(origin: &Path, text: &str) -> Result<Self, SceneError> {
-        scene::load_whirl_text(origin, text, &Overrides::default())
+        scene::load_whirl_from(Some(origin), Some(text), &Overrides::default())
     }
     fn measure(&self, name: &str, runs: &Runs<WhirlSample>) -> Measure {
         let p = &self.params;

@@ -285,20 +285,22 @@ pub fn whirl_contacts(dir: &Path, quick: bool) -> Result<(Vec<WhirlContact>, Swe
         n("z_bound_m"),
     );
     let excluded = r.flags("excluded_by_jacobi");
-    let points: Vec<usize> = n("point")
-        .iter()
-        .map(|p| p.unwrap_or(0.0) as usize)
-        .collect();
+    // ζ̇₀ is the base's unless the spec sweeps it: one scene load, not one per row.
+    let swept_zeta_dot = n("whirl.initial[3]");
+    let base_zeta_dot = point_scene::<WhirlScene>(&run.spec, 0)?.initial.zeta_dot;
     let mut out = Vec::new();
-    for i in 0..points.len() {
-        let scene: WhirlScene = point_scene(&run.spec, points[i])?;
+    for i in 0..omega.len() {
         out.push(WhirlContact {
             omega: omega[i].unwrap_or(f64::NAN),
             initial: WhirlInitial {
                 theta: theta[i].unwrap_or(f64::NAN),
                 theta_dot: theta_dot[i].unwrap_or(f64::NAN),
                 zeta: zeta[i].unwrap_or(f64::NAN),
-                zeta_dot: scene.initial.zeta_dot,
+                zeta_dot: swept_zeta_dot
+                    .get(i)
+                    .copied()
+                    .flatten()
+                    .unwrap_or(base_zeta_dot),
             },
             first_contact: contact[i],
             z_max: z_max[i],

@@ -404,21 +404,12 @@ fn open_output(
                 range.start, range.end
             )));
         }
+        // Appending after a cut to the last complete row (a kill can leave half a row).
         let handle = std::fs::OpenOptions::new()
-            .write(true)
+            .append(true)
             .open(out)
-            .and_then(|f| {
-                // Drop a row cut short by a kill.
-                f.set_len(file.complete_bytes as u64)?;
-                Ok(f)
-            })
+            .and_then(|f| f.set_len(file.complete_bytes as u64).map(|()| f))
             .map_err(|e| bad(format!("cannot resume: {e}")))?;
-        let handle = {
-            let mut h = handle;
-            std::io::Seek::seek(&mut h, std::io::SeekFrom::End(0))
-                .map_err(|e| bad(e.to_string()))?;
-            h
-        };
         return Ok((handle, file.rows.len()));
     }
     if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {

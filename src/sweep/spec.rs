@@ -107,19 +107,9 @@ fn error(path: &Path, key: &str, message: impl Into<String>) -> SceneError {
 /// Read and validate the spec at `path` (the values are checked against the scene's ranges
 /// by [`Spec::check_values`], which needs the motion's loader).
 pub fn load(path: &Path) -> Result<Spec, SceneError> {
-    let text = read_limited(path)?;
-    let raw: RawSpec = toml::from_str(&text).map_err(|e| {
-        error(
-            path,
-            "",
-            e.to_string()
-                .trim_end()
-                .lines()
-                .map(|l| crate::cli::cap_echo(l, crate::cli::ECHO_LIMIT))
-                .collect::<Vec<_>>()
-                .join("\n  "),
-        )
-    })?;
+    let text = scene::read_text_file(path, "sweep spec")?;
+    let raw: RawSpec =
+        toml::from_str(&text).map_err(|e| error(path, "", scene::toml_message(&e)))?;
     let motion = match raw.motion.as_str() {
         "shake" => scene::Motion::Shake,
         "whirl" => scene::Motion::Whirl,
@@ -140,7 +130,7 @@ pub fn load(path: &Path) -> Result<Spec, SceneError> {
         None => Table::new(),
         Some(file) => {
             let file = path.parent().unwrap_or(Path::new("")).join(file);
-            let text = read_limited(&file)?;
+            let text = scene::read_text_file(&file, "scene file")?;
             toml::from_str::<Table>(&text)
                 .map_err(|e| error(&file, "", format!("not a scene file: {e}")))?
         }
@@ -200,22 +190,6 @@ pub fn load(path: &Path) -> Result<Spec, SceneError> {
         dimensions,
         points,
     })
-}
-
-fn read_limited(path: &Path) -> Result<String, SceneError> {
-    use std::io::Read;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(scene::MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|e| error(path, "", format!("cannot read the file: {e}")))?;
-    if bytes.len() as u64 > scene::MAX_SCENE_BYTES {
-        return Err(error(
-            path,
-            "",
-            format!("larger than the {}-byte limit", scene::MAX_SCENE_BYTES),
-        ));
-    }
-    String::from_utf8(bytes).map_err(|_| error(path, "", "not UTF-8 text"))
 }
 
 /// Merge `extra` into `base`, table by table (a value in `extra` wins).

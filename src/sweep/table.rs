@@ -23,11 +23,9 @@ pub fn header(spec: &super::Spec, measures: &[&MeasureInfo]) -> String {
     out.push_str(&format!(
         "# webdyn sweep {name}: motion {}, solver {}\n",
         spec.motion.name(),
-        match spec.solver {
-            crate::motion::SolverChoice::Ode => "ode",
-            crate::motion::SolverChoice::Engine => "engine",
-            crate::motion::SolverChoice::Both => "both",
-        }
+        clap::ValueEnum::to_possible_value(&spec.solver)
+            .map(|v| v.get_name().to_string())
+            .unwrap_or_default()
     ));
     out.push_str(&format!("# points = {}\n", spec.points));
     out.push_str(
