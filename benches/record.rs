@@ -3,8 +3,8 @@
 //! `--log-hz`. Prints the files' sizes first. `cargo bench --bench record`.
 //!
 //! `whirl-command` is the default `whirl` command's work beside its recording: the ODE
-//! and the engine (rapier) runs of the 20 s scene, then both drawn into both files, the
-//! engine solid and the ODE as its ghost — the share the recording takes of a plain run.
+//! and the engine (rapier) runs of the 20 s scene, both drawn into both files, the engine
+//! solid and the ODE as its ghost — the share the recording takes of a plain run.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -13,9 +13,9 @@ use common::*;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
 use std::time::Duration;
-use webdyn::engine::{self, EngineSettings, defaults};
+use webdyn::motion::{self, SolverChoice};
 use webdyn::record::rerun::{self as rrd, Live};
-use webdyn::record::{self, DEFAULT_LOG_HZ, RecordOptions, RecordedRun, mcap};
+use webdyn::record::{self, DEFAULT_LOG_HZ, FollowedRun, RecordOptions, RecordedRun, mcap};
 use webdyn::trajectory::{Sample, Trajectory};
 
 /// Both files as a plain command writes them (`record::record`: the two in parallel).
@@ -84,22 +84,25 @@ fn bench_motion<S: Sample>(
     group.finish();
 }
 
-/// The default whirl command's two runs, with and without recording them.
+/// The default whirl command's work (`whirl --omega 9`: the ODE and the engine of the 20 s
+/// scene at once, as `motion::run` runs them), alone and recorded: the way the command
+/// records (`run+record`: the recorders follow the engine while it runs,
+/// `motion::run_following`) beside recording after the run (`run-then-record`, the way
+/// before), then the recording alone of the finished trajectories.
 fn bench_whirl_command(c: &mut Criterion) {
     let scene = whirl_scene(20.0);
-    let solve = || {
-        let ode = whirl_run(&scene, scene.run.rtol);
-        let engine = engine::whirl::run(
-            &scene.params,
-            &scene.initial,
-            scene.run.t_end,
-            scene.run.sample_dt,
-            &EngineSettings::new(scene.run.engine_dt.unwrap_or(defaults::WHIRL_DT)),
-        );
-        (ode, engine.trajectory)
-    };
     let dir = tempfile::tempdir().unwrap();
-    let (ode, engine) = solve();
+    let options = RecordOptions {
+        rrd: Some(dir.path().join("run.rrd")),
+        mcap: Some(dir.path().join("run.mcap")),
+        live: Live::None,
+        log_hz: DEFAULT_LOG_HZ,
+    };
+    let runs = motion::run(&scene, SolverChoice::Both);
+    let (ode, engine) = (
+        runs.ode.unwrap().trajectory,
+        runs.engine.unwrap().trajectory,
+    );
     let run = RecordedRun {
         view: &scene,
         ode: &ode,
@@ -117,15 +120,27 @@ fn bench_whirl_command(c: &mut Criterion) {
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(8));
-    group.bench_function("run", |b| b.iter(solve));
+    group.bench_function("run", |b| {
+        b.iter(|| motion::run(&scene, SolverChoice::Both))
+    });
     group.bench_function("run+record", |b| {
         b.iter(|| {
-            let (ode, engine) = solve();
+            let (_, recorded) =
+                motion::run_following(&scene, SolverChoice::Both, |reference, engine| {
+                    record::record_following(&FollowedRun::new(&scene, reference, engine), &options)
+                });
+            recorded.unwrap().unwrap();
+        })
+    });
+    group.bench_function("run-then-record", |b| {
+        b.iter(|| {
+            let runs = motion::run(&scene, SolverChoice::Both);
+            let (ode, engine) = (runs.ode.unwrap(), runs.engine.unwrap());
             both(
                 &RecordedRun {
                     view: &scene,
-                    ode: &ode,
-                    engine: Some(&engine),
+                    ode: &ode.trajectory,
+                    engine: Some(&engine.trajectory),
                 },
                 dir.path(),
             );

@@ -197,23 +197,50 @@ pub struct Agreement {
 /// (index in `b`, time, error): samples are paired by time (within 1e-6 of the finer
 /// spacing), so runs with different `sample_dt` or lengths compare only where they meet.
 pub fn position_errors<S: Sample>(a: &Trajectory<S>, b: &Trajectory<S>) -> Vec<(usize, f64, f64)> {
-    let tolerance = 1e-6 * a.sample_dt.min(b.sample_dt);
     let mut errors = Vec::new();
-    let mut i = 0;
-    for (k, sb) in b.samples.iter().enumerate() {
-        let t = sb.time();
-        while i < a.samples.len() && a.samples[i].time() < t - tolerance {
-            i += 1;
-        }
-        let Some(sa) = a.samples.get(i) else { break };
-        if (sa.time() - t).abs() <= tolerance {
-            let (pa, pb) = (sa.position(), sb.position());
-            let e = ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2))
-                .sqrt();
-            errors.push((k, t, e));
+    PositionErrors::default().extend(a, b, &mut errors);
+    errors
+}
+
+/// [`position_errors`] computed piece by piece while `b` grows (a recording following the
+/// engine's run): each call pairs the samples of `b` added since the last one.
+#[derive(Debug, Clone, Default)]
+pub struct PositionErrors {
+    /// The sample of `a` the next pairing starts from.
+    a_next: usize,
+    /// The first sample of `b` not yet paired.
+    b_next: usize,
+}
+
+impl PositionErrors {
+    /// Append to `errors` the (index in `b`, time, |a − b| in m) of `b`'s new samples.
+    pub fn extend<S: Sample>(
+        &mut self,
+        a: &Trajectory<S>,
+        b: &Trajectory<S>,
+        errors: &mut Vec<(usize, f64, f64)>,
+    ) {
+        let tolerance = 1e-6 * a.sample_dt.min(b.sample_dt);
+        while let Some(sb) = b.samples.get(self.b_next) {
+            let t = sb.time();
+            while self.a_next < a.samples.len() && a.samples[self.a_next].time() < t - tolerance {
+                self.a_next += 1;
+            }
+            let Some(sa) = a.samples.get(self.a_next) else {
+                // `a` has ended: no later sample of `b` can be paired.
+                self.b_next = usize::MAX;
+                return;
+            };
+            if (sa.time() - t).abs() <= tolerance {
+                let (pa, pb) = (sa.position(), sb.position());
+                let e =
+                    ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2))
+                        .sqrt();
+                errors.push((self.b_next, t, e));
+            }
+            self.b_next += 1;
         }
     }
-    errors
 }
 
 /// The agreement of two trajectories of the same motion: the largest position error over

@@ -12,6 +12,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod engine;
+pub mod feed;
 pub mod interrupt;
 pub mod model;
 pub mod motion;

@@ -98,6 +98,27 @@ impl<S: Sample> Trajectory<S> {
     pub fn failed(&self) -> bool {
         matches!(self.end, RunEnd::Failed { .. })
     }
+
+    /// End the trajectory at its first sample with a non-finite value (an overflow the
+    /// solver did not catch): that sample and the ones after it are dropped and the run is
+    /// marked failed, so no NaN or infinity reaches a CSV, a recording or a summary and the
+    /// command exits 1.
+    pub fn end_at_non_finite(&mut self) {
+        let Some(k) = self.samples.iter().position(|s| !s.is_finite()) else {
+            return;
+        };
+        let row = self.samples[k].row();
+        let column = row
+            .iter()
+            .position(|v| !v.is_finite())
+            .map_or("?", |c| S::COLUMNS[c]);
+        let t = self.samples[k].time();
+        self.samples.truncate(k);
+        self.end = RunEnd::Failed {
+            t: if t.is_finite() { t } else { 0.0 },
+            reason: format!("{column} became non-finite"),
+        };
+    }
 }
 
 /// Shake sample (§2.2): the body's transverse displacement and the leg angle.

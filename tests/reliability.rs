@@ -4,7 +4,7 @@
 //! name cannot leave recordings/, a non-finite sample fails the run, scene files are read
 //! with a size limit and echoed input is capped.
 
-use std::io::{BufRead, BufReader, Read};
+use std::io::BufReader;
 use std::os::unix::fs::FileTypeExt;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -131,8 +131,9 @@ fn sigterm_halfway_leaves_finalized_files_and_exit_1() {
 
 /// A signal that arrives once the solvers are done, while the outputs are being written,
 /// lets the writing finish and still makes the command exit 1 (the README's contract).
-/// The CSV is written first, so the signal is sent when its "wrote" line appears; if the
-/// process has already finished by then the trial proves nothing and is repeated.
+/// With the ODE alone the recordings are written once it is done, before the CSV, so the
+/// signal is sent when their temporary files appear; if the process has already finished
+/// by then the trial proves nothing and is repeated.
 #[test]
 fn sigterm_while_writing_still_exits_1() {
     for _ in 0..5 {
@@ -147,12 +148,17 @@ fn sigterm_while_writing_still_exits_1() {
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut line = String::new();
-        while stdout.read_line(&mut line).unwrap() > 0 && !line.contains("wrote") {
-            line.clear();
+        let writing = || {
+            std::fs::read_dir(dir.path())
+                .unwrap()
+                .flatten()
+                .any(|e| e.file_name().to_string_lossy().contains(".partial-"))
+        };
+        let started = std::time::Instant::now();
+        while !writing() && child.try_wait().unwrap().is_none() {
+            assert!(started.elapsed().as_secs() < 60, "no recording started");
+            std::thread::sleep(std::time::Duration::from_micros(200));
         }
-        assert!(line.contains("wrote"), "no CSV written");
         let alive = child.try_wait().unwrap().is_none();
         if alive {
             Command::new("kill")
@@ -160,20 +166,23 @@ fn sigterm_while_writing_still_exits_1() {
                 .status()
                 .unwrap();
         }
-        let mut rest = String::new();
-        stdout.read_to_string(&mut rest).unwrap();
         let output = child.wait_with_output().unwrap();
         if !alive {
             // Too late: the process had already exited; try again.
             continue;
         }
-        assert!(rest.contains("w.mcap") || output.status.code() == Some(1));
         assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
         assert!(stderr(&output).contains("interrupted"));
         assert_eq!(
             files_in(dir.path()),
             ["w.csv", "w.mcap", "w.rrd"],
             "every output finished"
+        );
+        let csv = std::fs::read_to_string(dir.path().join("w.csv")).unwrap();
+        assert_eq!(
+            csv.lines().count(),
+            20_001 + 1,
+            "the whole run's CSV: header and samples"
         );
         return;
     }

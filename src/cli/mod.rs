@@ -13,7 +13,7 @@ pub mod whirl;
 pub use crate::motion::SolverChoice;
 use crate::motion::{self, Motion};
 use crate::outcome::Outcome;
-use crate::record::{self, RecordOptions, RecordedRun, rerun, view::View};
+use crate::record::{self, FollowedRun, RecordOptions, rerun, view::View};
 use crate::scene::{Overrides, SceneError};
 use crate::trajectory::{Sample, Solver, Trajectory};
 use std::path::{Path, PathBuf};
@@ -216,9 +216,18 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
     if let Some(warning) = warning {
         eprintln!("{}: {warning}", M::COMMAND);
     }
-    let mut runs = motion::run(scene, args.solver);
+    // The recordings are written while the engine runs (they follow its samples), so
+    // they cost little more than the run itself (docs/benchmarks.md, "Recording").
+    let options = args.record_options(scene);
+    let (mut runs, recorded) = if options.records() {
+        motion::run_following(scene, args.solver, |reference, engine| {
+            record::record_following(&FollowedRun::new(scene, reference, engine), &options)
+        })
+    } else {
+        (motion::run(scene, args.solver), None)
+    };
     for outcome in runs.ode.iter_mut().chain(runs.engine.iter_mut()) {
-        stop_at_non_finite(&mut outcome.trajectory);
+        outcome.trajectory.end_at_non_finite();
     }
     say(&scene.model_summary());
     if let Some(o) = &runs.ode {
@@ -245,12 +254,9 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
         .outcomes()
         .map(|outcome| write_csv(args, &outcome.trajectory))
         .collect();
-    written.push(write_recordings(
-        args,
-        scene,
-        runs.ode.as_ref().map(|o| &o.trajectory),
-        runs.engine.as_ref().map(|e| &e.trajectory),
-    ));
+    if let Some(recorded) = recorded {
+        written.push(report_recordings(&options, recorded));
+    }
     written.into_iter().collect::<Result<Vec<()>, _>>()?;
     for outcome in runs.outcomes() {
         failure(&outcome.trajectory)?;
@@ -290,26 +296,6 @@ fn check_distinct(outputs: &[(&str, PathBuf)]) -> Result<(), CliError> {
         }
     }
     Ok(())
-}
-
-/// End `trajectory` at its first sample with a non-finite value (an overflow the solver
-/// did not catch): that sample and the ones after it are dropped and the run is marked
-/// failed, so no NaN or infinity reaches a CSV or a summary and the command exits 1.
-pub fn stop_at_non_finite<S: Sample>(trajectory: &mut Trajectory<S>) {
-    let Some(k) = trajectory.samples.iter().position(|s| !s.is_finite()) else {
-        return;
-    };
-    let row = trajectory.samples[k].row();
-    let column = row
-        .iter()
-        .position(|v| !v.is_finite())
-        .map_or("?", |c| S::COLUMNS[c]);
-    let t = trajectory.samples[k].time();
-    trajectory.samples.truncate(k);
-    trajectory.end = crate::trajectory::RunEnd::Failed {
-        t: if t.is_finite() { t } else { 0.0 },
-        reason: format!("{column} became non-finite"),
-    };
 }
 
 /// `text` cut to at most `max` characters with an ellipsis, for echoing user input in a
@@ -388,28 +374,13 @@ pub fn write_csv<S: Sample>(args: &CommonArgs, trajectory: &Trajectory<S>) -> Re
     Ok(())
 }
 
-/// Write the run's recordings (.rrd, .mcap, live viewer) as [`CommonArgs::record_options`]
-/// says: the ODE trajectory, and the engine's of the same motion when it ran.
-pub fn write_recordings<S: Sample>(
-    args: &CommonArgs,
-    view: &dyn View<S>,
-    ode: Option<&Trajectory<S>>,
-    engine: Option<&Trajectory<S>>,
+/// Report the recordings written as [`CommonArgs::record_options`] asked, or why they
+/// failed.
+fn report_recordings(
+    options: &RecordOptions,
+    recorded: Result<(), record::RecordError>,
 ) -> Result<(), CliError> {
-    // The ODE is the reference; with the engine alone, the engine's is the only trajectory.
-    let (reference, beside) = match (ode, engine) {
-        (Some(o), e) => (o, e),
-        (None, Some(e)) => (e, None),
-        (None, None) => return Ok(()),
-    };
-    let options = args.record_options(view);
-    let run = RecordedRun {
-        view,
-        ode: reference,
-        engine: beside,
-    };
-    record::record(&run, &options)
-        .map_err(|e| CliError::RunFailed(format!("recording failed: {e}")))?;
+    recorded.map_err(|e| CliError::RunFailed(format!("recording failed: {e}")))?;
     for path in [&options.rrd, &options.mcap].into_iter().flatten() {
         say(&format!("wrote {}\n", path.display()));
     }

@@ -5,6 +5,7 @@
 //! how a sample is read off the world.
 
 use super::{EngineSettings, Vector, sample_count};
+use crate::feed::{CloseOnDrop, SampleFeed};
 use crate::outcome::{Event, Outcome, SolverStats};
 use crate::trajectory::{RunEnd, Sample, Solver, Trajectory};
 use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
@@ -60,14 +61,22 @@ pub trait EngineScene {
     fn finish(&mut self, end: &RunEnd) -> Finish;
 }
 
+/// Samples handed to a [`SampleFeed`] at a time: a reader wakes once per batch (about
+/// 60 times a second of wall time for the default whirl), not once per sample.
+const FEED_BATCH: usize = 64;
+
 /// Run a scene from t = 0 to `t_end`, sampling every `sample_dt`. `build` makes the scene
-/// for the step it will be stepped with (in its initial state, velocity v(0)).
+/// for the step it will be stepped with (in its initial state, velocity v(0)). With a
+/// `feed`, every sample is also handed to it as the run goes, and it is closed with the
+/// run's end (also if the scene panics).
 pub fn run<E: EngineScene>(
     t_end: f64,
     sample_dt: f64,
     settings: &EngineSettings,
+    feed: Option<&SampleFeed<E::Sample>>,
     build: impl FnOnce(Stepping) -> E,
 ) -> Outcome<E::Sample> {
+    let guard = CloseOnDrop(feed);
     let started = Instant::now();
     let per_sample = settings.steps_per_sample(sample_dt);
     let dt = settings.effective_dt(sample_dt);
@@ -88,6 +97,16 @@ pub fn run<E: EngineScene>(
     let count = sample_count(t_end, sample_dt);
     let mut samples = Vec::with_capacity(count);
     samples.push(scene.sample(0.0));
+    let mut batch = Vec::with_capacity(if feed.is_some() { FEED_BATCH } else { 0 });
+    let hand_on = |sample: &E::Sample, batch: &mut Vec<E::Sample>| {
+        if let Some(feed) = feed {
+            batch.push(sample.clone());
+            if batch.len() == FEED_BATCH {
+                feed.append(batch);
+            }
+        }
+    };
+    hand_on(&samples[0], &mut batch);
     let mut steps = 0usize;
     let mut end = RunEnd::Completed;
     'run: for k in 1..count {
@@ -119,12 +138,18 @@ pub fn run<E: EngineScene>(
             };
             break 'run;
         }
+        hand_on(&sample, &mut batch);
         samples.push(sample);
     }
     let finish = scene.finish(&end);
     if let (RunEnd::Completed, Some(other)) = (&end, finish.end) {
         end = other;
     }
+    if let Some(feed) = feed {
+        feed.append(&mut batch);
+        feed.close(end.clone());
+    }
+    drop(guard);
     Outcome {
         trajectory: Trajectory {
             solver: Solver::Engine,

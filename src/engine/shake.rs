@@ -11,6 +11,7 @@
 use super::driver::{self, EngineScene, Finish, Stepping};
 use super::strand::{StrandBuilder, StrandSet};
 use super::{EngineSettings, Vector};
+use crate::feed::SampleFeed;
 use crate::model::shake::{ShakeInitial, ShakeParams};
 use crate::outcome::{Event, Outcome, Switch};
 use crate::trajectory::{RunEnd, ShakeSample};
@@ -39,7 +40,19 @@ pub fn run(
     sample_dt: f64,
     settings: &EngineSettings,
 ) -> Outcome<ShakeSample> {
-    driver::run(t_end, sample_dt, settings, |stepping| {
+    run_feeding(params, initial, t_end, sample_dt, settings, None)
+}
+
+/// [`run`], handing every sample to `feed` as it is made (the recorders follow the run).
+pub fn run_feeding(
+    params: &ShakeParams,
+    initial: &ShakeInitial,
+    t_end: f64,
+    sample_dt: f64,
+    settings: &EngineSettings,
+    feed: Option<&SampleFeed<ShakeSample>>,
+) -> Outcome<ShakeSample> {
+    driver::run(t_end, sample_dt, settings, feed, |stepping| {
         ShakeWorld::new(params, initial, stepping)
     })
 }

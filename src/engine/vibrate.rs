@@ -8,6 +8,7 @@
 use super::driver::{self, EngineScene, Finish, Stepping};
 use super::strand::{StrandBuilder, StrandSet};
 use super::{EngineSettings, Vector};
+use crate::feed::SampleFeed;
 use crate::model::vibrate::{StrandWeb, VibrateInitial};
 use crate::outcome::Outcome;
 use crate::trajectory::{RunEnd, VibrateSample};
@@ -27,7 +28,19 @@ pub fn run(
     sample_dt: f64,
     settings: &EngineSettings,
 ) -> Outcome<VibrateSample> {
-    driver::run(t_end, sample_dt, settings, |stepping| {
+    run_feeding(web, initial, t_end, sample_dt, settings, None)
+}
+
+/// [`run`], handing every sample to `feed` as it is made (the recorders follow the run).
+pub fn run_feeding(
+    web: &StrandWeb,
+    initial: &VibrateInitial,
+    t_end: f64,
+    sample_dt: f64,
+    settings: &EngineSettings,
+    feed: Option<&SampleFeed<VibrateSample>>,
+) -> Outcome<VibrateSample> {
+    driver::run(t_end, sample_dt, settings, feed, |stepping| {
         VibrateWorld::new(web, initial, stepping)
     })
 }

@@ -10,6 +10,7 @@
 use super::driver::{self, EngineScene, Finish, Stepping};
 use super::strand::{StrandBuilder, StrandSet};
 use super::{EngineSettings, Vector, array, vector};
+use crate::feed::SampleFeed;
 use crate::model::web3d::{Web3dInitial, Web3dParams, Web3dStrategy};
 use crate::outcome::{Event, Outcome, Switch};
 use crate::trajectory::{RunEnd, Web3dSample};
@@ -33,7 +34,19 @@ pub fn run(
     sample_dt: f64,
     settings: &EngineSettings,
 ) -> Outcome<Web3dSample> {
-    driver::run(t_end, sample_dt, settings, |stepping| {
+    run_feeding(params, initial, t_end, sample_dt, settings, None)
+}
+
+/// [`run`], handing every sample to `feed` as it is made (the recorders follow the run).
+pub fn run_feeding(
+    params: &Web3dParams,
+    initial: &Web3dInitial,
+    t_end: f64,
+    sample_dt: f64,
+    settings: &EngineSettings,
+    feed: Option<&SampleFeed<Web3dSample>>,
+) -> Outcome<Web3dSample> {
+    driver::run(t_end, sample_dt, settings, feed, |stepping| {
         Web3dWorld::new(params, initial, stepping)
     })
 }

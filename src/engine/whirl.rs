@@ -10,6 +10,7 @@
 
 use super::driver::{self, EngineScene, Finish, Stepping};
 use super::{EngineSettings, Vector, array, from_na, na, vector};
+use crate::feed::SampleFeed;
 use crate::model::whirl::{WhirlInitial, WhirlParams, angles_from_relative, relative_velocity};
 use crate::outcome::{Contact, Event, Outcome};
 use crate::trajectory::{RunEnd, WhirlSample};
@@ -43,7 +44,19 @@ pub fn run(
     sample_dt: f64,
     settings: &EngineSettings,
 ) -> Outcome<WhirlSample> {
-    driver::run(t_end, sample_dt, settings, |stepping| {
+    run_feeding(params, initial, t_end, sample_dt, settings, None)
+}
+
+/// [`run`], handing every sample to `feed` as it is made (the recorders follow the run).
+pub fn run_feeding(
+    params: &WhirlParams,
+    initial: &WhirlInitial,
+    t_end: f64,
+    sample_dt: f64,
+    settings: &EngineSettings,
+    feed: Option<&SampleFeed<WhirlSample>>,
+) -> Outcome<WhirlSample> {
+    driver::run(t_end, sample_dt, settings, feed, |stepping| {
         WhirlWorld::new(params, initial, stepping)
     })
 }

@@ -16,6 +16,7 @@ pub mod web3d;
 pub mod whirl;
 
 use crate::engine::EngineSettings;
+use crate::feed::SampleFeed;
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
 use crate::record::view::View;
@@ -83,8 +84,13 @@ pub trait Motion: View<Self::Sample> + Sized + Sync {
     fn engine_unavailable(&self) -> Option<&'static str> {
         None
     }
-    /// Run the rigid-body scene with `settings`.
-    fn run_engine(&self, settings: &EngineSettings) -> Outcome<Self::Sample>;
+    /// Run the rigid-body scene with `settings`, handing every sample to `feed` as it is
+    /// made, if there is one (and closing it at the end).
+    fn run_engine(
+        &self,
+        settings: &EngineSettings,
+        feed: Option<&SampleFeed<Self::Sample>>,
+    ) -> Outcome<Self::Sample>;
     /// The model's own figures for the scene (equilibria, linear frequencies), printed
     /// once before the solvers' summaries.
     fn model_summary(&self) -> String;
@@ -143,9 +149,52 @@ pub fn run<M: Motion>(scene: &M, solvers: SolverChoice) -> Runs<M::Sample> {
                 .runs_ode()
                 .then(|| scene.solve_ode(&scene.ode_settings()))
         },
-        || engine_runs.then(|| scene.run_engine(&scene.engine_settings())),
+        || engine_runs.then(|| scene.run_engine(&scene.engine_settings(), None)),
     );
     Runs { ode, engine }
+}
+
+/// [`run`], with `follow` watching the run as it goes: it is called once the reference
+/// trajectory is complete — the ODE's, or the engine's when the engine runs alone — with
+/// the engine's samples as they are made when both run (`None` if no solver ran). So the recordings are written
+/// while the engine (the slow solver of a default command, on one core) still runs,
+/// instead of after it. The reference reaches `follow` already cut at its first
+/// non-finite sample ([`Trajectory::end_at_non_finite`]); the engine's feed never holds
+/// one (the engine stops there).
+pub fn run_following<M: Motion, R>(
+    scene: &M,
+    solvers: SolverChoice,
+    follow: impl FnOnce(&Trajectory<M::Sample>, Option<&SampleFeed<M::Sample>>) -> R,
+) -> (Runs<M::Sample>, Option<R>) {
+    let engine_runs = solvers.runs_engine() && scene.engine_unavailable().is_none();
+    if !solvers.runs_ode() || !engine_runs {
+        let mut runs = run(scene, solvers);
+        for outcome in runs.ode.iter_mut().chain(runs.engine.iter_mut()) {
+            outcome.trajectory.end_at_non_finite();
+        }
+        let reference = runs.ode.as_ref().or(runs.engine.as_ref());
+        let followed = reference.map(|r| follow(&r.trajectory, None));
+        return (runs, followed);
+    }
+    let settings = scene.engine_settings();
+    let feed = SampleFeed::new(
+        crate::trajectory::Solver::Engine,
+        scene.run_settings().sample_dt,
+    );
+    std::thread::scope(|scope| {
+        let engine = scope.spawn(|| scene.run_engine(&settings, Some(&feed)));
+        let mut ode = scene.solve_ode(&scene.ode_settings());
+        ode.trajectory.end_at_non_finite();
+        let followed = follow(&ode.trajectory, Some(&feed));
+        let engine = engine
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        let runs = Runs {
+            ode: Some(ode),
+            engine: Some(engine),
+        };
+        (runs, Some(followed))
+    })
 }
 
 /// Most engine steps a run may ask for: 10⁹ steps are ≈ 1 hour of rapier stepping on these

@@ -5,6 +5,7 @@ use super::measure::{Measure, MeasureInfo, Needs};
 use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
+use crate::feed::SampleFeed;
 use crate::model::shake;
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
@@ -159,13 +160,18 @@ impl Motion for ShakeScene {
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<ShakeSample> {
         shake::solve_outcome(&self.params, &self.initial, self.run.t_end, settings)
     }
-    fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<ShakeSample> {
-        engine::shake::run(
+    fn run_engine(
+        &self,
+        settings: &engine::EngineSettings,
+        feed: Option<&SampleFeed<ShakeSample>>,
+    ) -> Outcome<ShakeSample> {
+        engine::shake::run_feeding(
             &self.params,
             &self.initial,
             self.run.t_end,
             self.run.sample_dt,
             settings,
+            feed,
         )
     }
 

@@ -5,6 +5,7 @@ use super::measure::{Measure, MeasureInfo, Needs};
 use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
+use crate::feed::SampleFeed;
 use crate::model::vibrate::{self, StrandWeb, Web};
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
@@ -129,27 +130,38 @@ impl Motion for VibrateScene {
             Web::Continuum(web) => Some(web.fastest_frequency()),
         }
     }
-    fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<VibrateSample> {
+    fn run_engine(
+        &self,
+        settings: &engine::EngineSettings,
+        feed: Option<&SampleFeed<VibrateSample>>,
+    ) -> Outcome<VibrateSample> {
         match &self.web {
-            Web::Strands(web) => engine::vibrate::run(
+            Web::Strands(web) => engine::vibrate::run_feeding(
                 web,
                 &self.initial,
                 self.run.t_end,
                 self.run.sample_dt,
                 settings,
+                feed,
             ),
-            Web::Continuum(_) => Outcome::new(
-                Trajectory {
-                    solver: crate::trajectory::Solver::Engine,
-                    sample_dt: self.run.sample_dt,
-                    samples: Vec::new(),
-                    end: crate::trajectory::RunEnd::Failed {
-                        t: 0.0,
-                        reason: self.engine_unavailable().unwrap_or_default().into(),
+            Web::Continuum(_) => {
+                let end = crate::trajectory::RunEnd::Failed {
+                    t: 0.0,
+                    reason: self.engine_unavailable().unwrap_or_default().into(),
+                };
+                if let Some(feed) = feed {
+                    feed.close(end.clone());
+                }
+                Outcome::new(
+                    Trajectory {
+                        solver: crate::trajectory::Solver::Engine,
+                        sample_dt: self.run.sample_dt,
+                        samples: Vec::new(),
+                        end,
                     },
-                },
-                Default::default(),
-            ),
+                    Default::default(),
+                )
+            }
         }
     }
 

@@ -6,6 +6,7 @@ use super::measure::{Measure, MeasureInfo, Needs};
 use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
+use crate::feed::SampleFeed;
 use crate::model::web3d;
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
@@ -119,13 +120,18 @@ impl Motion for Web3dScene {
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<Web3dSample> {
         web3d::solve_outcome(&self.params, &self.initial, self.run.t_end, settings)
     }
-    fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<Web3dSample> {
-        engine::web3d::run(
+    fn run_engine(
+        &self,
+        settings: &engine::EngineSettings,
+        feed: Option<&SampleFeed<Web3dSample>>,
+    ) -> Outcome<Web3dSample> {
+        engine::web3d::run_feeding(
             &self.params,
             &self.initial,
             self.run.t_end,
             self.run.sample_dt,
             settings,
+            feed,
         )
     }
 

@@ -5,6 +5,7 @@ use super::measure::{Measure, MeasureInfo, Needs};
 use super::{Motion, Runs};
 use crate::analysis;
 use crate::engine;
+use crate::feed::SampleFeed;
 use crate::model::whirl::{self, Formulation};
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
@@ -129,13 +130,18 @@ impl Motion for WhirlScene {
             Formulation::Cartesian,
         )
     }
-    fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<WhirlSample> {
-        engine::whirl::run(
+    fn run_engine(
+        &self,
+        settings: &engine::EngineSettings,
+        feed: Option<&SampleFeed<WhirlSample>>,
+    ) -> Outcome<WhirlSample> {
+        engine::whirl::run_feeding(
             &self.params,
             &self.initial,
             self.run.t_end,
             self.run.sample_dt,
             settings,
+            feed,
         )
     }
 

@@ -23,11 +23,13 @@
 //! `type` (no `["number", "null"]`: a non-finite value is left out of its message rather
 //! than written as null), objects have `properties`, arrays have `items`.
 
-use super::view::{Fixed, ParameterValue, Pose};
+use super::view::{Fixed, ParameterValue, Pose, View};
 use super::{
-    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError, RecordedRun,
-    TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail_into,
+    BODY_COLOR, ErrorTrack, FollowedRun, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine,
+    RecordError, RecordedRun, TRAIL_COLOR, Track, series_names, series_values, tension_color,
+    trail_into,
 };
+use crate::feed::SampleFeed;
 use crate::record::AtomicFile;
 use crate::trajectory::{RunEnd, Sample, Trajectory};
 use ::mcap::records::{MessageHeader, Metadata};
@@ -51,6 +53,22 @@ pub const WORLD_FRAME: &str = "world";
 
 /// Write `run` to the MCAP file at `path` (atomically).
 pub fn write<S: Sample>(path: &Path, run: &RecordedRun<S>, log_hz: f64) -> Result<(), RecordError> {
+    let engine = run.engine.map(SampleFeed::complete);
+    write_following(
+        path,
+        &FollowedRun::new(run.view, run.ode, engine.as_ref()),
+        log_hz,
+    )
+}
+
+/// Write `run` to the MCAP file at `path` (atomically), following the engine's samples as
+/// they come: the bytes are those of the finished run's [`write`], however the engine's
+/// samples arrive (messages are written in time order, each once its place is certain).
+pub fn write_following<S: Sample>(
+    path: &Path,
+    run: &FollowedRun<S>,
+    log_hz: f64,
+) -> Result<(), RecordError> {
     let io_error = |source| RecordError::Io {
         path: path.to_path_buf(),
         source,
@@ -423,13 +441,34 @@ struct Scratch {
 
 /// One solver's logged samples and channels, and how far they are written.
 struct Stream<'a, S: Sample> {
-    trajectory: &'a Trajectory<S>,
-    indices: Vec<usize>,
+    track: Track<'a, S>,
     scene_channel: u16,
     state_channel: u16,
     cursor: usize,
+    /// Drawn as the ghost beside the engine's body.
+    ghost: bool,
     /// Names used in every message of the solver, made once.
     names: SolverNames,
+}
+
+/// What comes next in a stream of messages whose source may still be running.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Next {
+    /// A message at this time, s.
+    At(f64),
+    /// Not known until the run has gone further.
+    Pending,
+    /// Nothing: the stream is written.
+    Done,
+}
+
+/// The next entry of `schedule` from `cursor`, at the time `time` gives it.
+fn next_of(schedule: &super::LogSchedule, cursor: usize, time: impl Fn(usize) -> f64) -> Next {
+    match schedule.indices.get(cursor) {
+        Some(&k) => Next::At(time(k)),
+        None if schedule.complete => Next::Done,
+        None => Next::Pending,
+    }
 }
 
 /// The solver's scene entity ids and body frame.
@@ -456,9 +495,9 @@ impl SolverNames {
 }
 
 impl<S: Sample> Stream<'_, S> {
-    fn next_time(&self) -> Option<f64> {
-        let k = *self.indices.get(self.cursor)?;
-        Some(self.trajectory.samples[k].time())
+    fn next(&self) -> Next {
+        let samples = &self.track.trajectory().samples;
+        next_of(&self.track.schedule, self.cursor, |k| samples[k].time())
     }
 }
 
@@ -542,45 +581,48 @@ impl<W: Write + Seek> McapOut<W> {
 
     fn write_run<S: Sample>(
         &mut self,
-        run: &RecordedRun<S>,
+        run: &FollowedRun<S>,
         log_hz: f64,
     ) -> ::mcap::McapResult<()> {
         let view = run.view;
         let fixed = view.fixed();
-        self.write_metadata(run)?;
+        self.write_scene_metadata(view)?;
+        self.write_run_metadata(run.reference)?;
         let fixed_channel = self.typed_channel::<SceneUpdate>("/scene/fixed")?;
         self.send_typed(fixed_channel, 0.0, &fixed_scene(&fixed))?;
         self.tf_channel = self.typed_channel::<FrameTransform>("/tf")?;
 
-        let primary = run.primary();
-        let indices = logged_indices(primary.samples.len(), primary.sample_dt, log_hz);
-        let max_tension = run.max_tension(&indices);
+        let max_tension = run.max_tension(log_hz);
         let nodes = layout(&series_names(view));
         let state_name = format!("webdyn.{}.State", view.command());
         let state_schema = state_schema(&state_name, &nodes);
+        let mut tracks = vec![Track::whole(run.reference, log_hz)];
+        tracks.extend(run.engine.map(|feed| Track::following(feed, log_hz)));
         let mut streams = Vec::new();
-        for trajectory in run.trajectories() {
-            let solver = trajectory.solver.name();
-            if trajectory.samples.is_empty() {
+        for track in tracks {
+            let solver = track.trajectory().solver;
+            // A finished run without samples has no channels; the engine's, still to
+            // come, always has (its first sample is made before the first step).
+            if track.complete() && track.trajectory().samples.is_empty() {
                 continue;
             }
-            let scene_channel = self.typed_channel::<SceneUpdate>(&format!("/scene/{solver}"))?;
+            let name = solver.name();
+            let scene_channel = self.typed_channel::<SceneUpdate>(&format!("/scene/{name}"))?;
             let state_channel =
-                self.channel(&format!("/{solver}/state"), &state_name, &state_schema)?;
+                self.channel(&format!("/{name}/state"), &state_name, &state_schema)?;
             streams.push(Stream {
-                trajectory,
-                indices: logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz),
+                track,
                 scene_channel,
                 state_channel,
                 cursor: 0,
-                names: SolverNames::new(solver),
+                ghost: run.is_ghost(solver),
+                names: SolverNames::new(name),
             });
         }
-        let error = run.position_error();
-        let error_indices = error
-            .as_ref()
-            .map(|e| logged_indices(e.len(), primary.sample_dt, log_hz))
-            .unwrap_or_default();
+        let engine_stream = run.engine.map(|_| streams.len() - 1);
+        let mut error = run
+            .engine
+            .map(|feed| ErrorTrack::new(feed.empty_trajectory().sample_dt, log_hz));
         let error_channel = if error.is_some() {
             let schema = position_error_schema();
             Some(self.channel("/error", "webdyn.PositionError", &schema)?)
@@ -589,29 +631,41 @@ impl<W: Write + Seek> McapOut<W> {
         };
         let mut error_cursor = 0;
         // Messages in time order across solvers, so chunks' time ranges do not overlap and
-        // a streaming reader sees the two bodies side by side.
+        // a streaming reader sees the two bodies side by side. A message is written once
+        // nothing can come before it: while the engine's next logged sample (or error) is
+        // not yet made, wait for the engine.
         loop {
-            let next = streams
+            let next: Vec<Next> = streams.iter().map(Stream::next).collect();
+            let error_next = error.as_ref().map_or(Next::Done, |e| {
+                next_of(&e.schedule, error_cursor, |i| e.value(i).1)
+            });
+            if next.contains(&Next::Pending) || error_next == Next::Pending {
+                let Some(s) = engine_stream else { break };
+                streams[s].track.advance();
+                if let Some(e) = &mut error {
+                    e.update(run.reference, &streams[s].track);
+                }
+                continue;
+            }
+            let first = next
                 .iter()
                 .enumerate()
-                .filter_map(|(s, stream)| stream.next_time().map(|t| (s, t)))
+                .filter_map(|(s, n)| match n {
+                    Next::At(t) => Some((s, *t)),
+                    _ => None,
+                })
                 .min_by(|a, b| a.1.total_cmp(&b.1));
-            let error_next = error
-                .as_ref()
-                .zip(error_indices.get(error_cursor))
-                .map(|(e, &i)| primary.samples[e[i].0].time());
-            match (next, error_next) {
-                (None, None) => break,
-                (Some((s, t)), e) if e.is_none_or(|te| t <= te) => {
-                    self.write_sample(run, &streams[s], &nodes, &fixed, max_tension)?;
+            match (first, error_next) {
+                (None, Next::Done) => break,
+                (Some((s, t)), e) if !matches!(e, Next::At(te) if te < t) => {
+                    self.write_sample(view, &streams[s], &nodes, &fixed, max_tension)?;
                     streams[s].cursor += 1;
                 }
                 _ => {
                     let (Some(e), Some(channel)) = (&error, error_channel) else {
                         break;
                     };
-                    let (k, value) = e[error_indices[error_cursor]];
-                    let t = primary.samples[k].time();
+                    let (k, t, value) = e.value(e.schedule.indices[error_cursor]);
                     self.send(
                         channel,
                         t,
@@ -626,23 +680,27 @@ impl<W: Write + Seek> McapOut<W> {
                 }
             }
         }
+        if let Some(s) = engine_stream {
+            self.write_run_metadata(streams[s].track.trajectory())?;
+        }
         Ok(())
     }
 
     /// The transform, scene update and state of one logged sample of one solver.
     fn write_sample<S: Sample>(
         &mut self,
-        run: &RecordedRun<S>,
+        view: &dyn View<S>,
         stream: &Stream<S>,
         nodes: &[Node],
         fixed: &Fixed,
         max_tension: f64,
     ) -> ::mcap::McapResult<()> {
-        let trajectory = stream.trajectory;
-        let (i, k) = (stream.cursor, stream.indices[stream.cursor]);
+        let trajectory = stream.track.trajectory();
+        let indices = stream.track.indices();
+        let (i, k) = (stream.cursor, indices[stream.cursor]);
         let sample = &trajectory.samples[k];
         let t = sample.time();
-        let pose = run.view.pose(sample);
+        let pose = view.pose(sample);
         let names = &stream.names;
         self.buffer.clear();
         wire::frame_transform(
@@ -653,8 +711,7 @@ impl<W: Write + Seek> McapOut<W> {
             pose.body,
         );
         self.send_buffer(self.tf_channel, t)?;
-        trail_into(trajectory, &stream.indices, i, &mut self.scratch.trail);
-        let ghost = run.is_ghost(trajectory.solver);
+        trail_into(trajectory, indices, i, &mut self.scratch.trail);
         self.buffer.clear();
         solver_scene(
             &mut self.buffer,
@@ -663,11 +720,11 @@ impl<W: Write + Seek> McapOut<W> {
             t,
             &pose,
             fixed,
-            ghost,
+            stream.ghost,
             max_tension,
         );
         self.send_buffer(stream.scene_channel, t)?;
-        let values = series_values(run.view, sample);
+        let values = series_values(view, sample);
         self.send(
             stream.state_channel,
             t,
@@ -680,9 +737,8 @@ impl<W: Write + Seek> McapOut<W> {
         )
     }
 
-    /// Metadata records: the scene's parameters, and how each solver's run ended.
-    fn write_metadata<S: Sample>(&mut self, run: &RecordedRun<S>) -> ::mcap::McapResult<()> {
-        let view = run.view;
+    /// The metadata record `scene`: the scene's parameters.
+    fn write_scene_metadata<S: Sample>(&mut self, view: &dyn View<S>) -> ::mcap::McapResult<()> {
         let mut scene = BTreeMap::new();
         scene.insert("command".to_string(), view.command().to_string());
         scene.insert("case".to_string(), view.case().to_string());
@@ -697,19 +753,24 @@ impl<W: Write + Seek> McapOut<W> {
         self.writer.write_metadata(&Metadata {
             name: "scene".into(),
             metadata: scene,
-        })?;
-        for trajectory in run.trajectories() {
-            let mut end = BTreeMap::new();
-            end.insert("solver".to_string(), trajectory.solver.name().to_string());
-            end.insert("samples".to_string(), trajectory.samples.len().to_string());
-            end.insert("sample_dt".to_string(), trajectory.sample_dt.to_string());
-            end.insert("end".to_string(), end_text(trajectory));
-            self.writer.write_metadata(&Metadata {
-                name: format!("run.{}", trajectory.solver.name()),
-                metadata: end,
-            })?;
-        }
-        Ok(())
+        })
+    }
+
+    /// The metadata record `run.<solver>`: how the solver's run ended. The engine's is
+    /// written after its messages (its end is known only then).
+    fn write_run_metadata<S: Sample>(
+        &mut self,
+        trajectory: &Trajectory<S>,
+    ) -> ::mcap::McapResult<()> {
+        let mut end = BTreeMap::new();
+        end.insert("solver".to_string(), trajectory.solver.name().to_string());
+        end.insert("samples".to_string(), trajectory.samples.len().to_string());
+        end.insert("sample_dt".to_string(), trajectory.sample_dt.to_string());
+        end.insert("end".to_string(), end_text(trajectory));
+        self.writer.write_metadata(&Metadata {
+            name: format!("run.{}", trajectory.solver.name()),
+            metadata: end,
+        })
     }
 }
 

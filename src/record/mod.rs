@@ -11,8 +11,12 @@ pub mod mcap;
 pub mod rerun;
 pub mod view;
 
+use crate::analysis::PositionErrors;
+use crate::feed::SampleFeed;
 use crate::trajectory::{Sample, Solver, Trajectory};
 use view::View;
+
+use std::borrow::Cow;
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
@@ -297,24 +301,6 @@ impl<'a, S: Sample> RecordedRun<'a, S> {
                 .collect(),
         )
     }
-
-    /// Largest strand tension over the logged samples of all trajectories (the top of the
-    /// colour scale), N; at least `f64::MIN_POSITIVE`.
-    pub fn max_tension(&self, indices: &[usize]) -> f64 {
-        let mut max = f64::MIN_POSITIVE;
-        for trajectory in self.trajectories() {
-            for &k in indices {
-                if let Some(sample) = trajectory.samples.get(k) {
-                    for strand in self.view.pose(sample).strands {
-                        if strand.tension.is_finite() {
-                            max = max.max(strand.tension);
-                        }
-                    }
-                }
-            }
-        }
-        max
-    }
 }
 
 /// Default of `--log-hz`: samples logged per simulated second. 200 Hz resolves the
@@ -326,19 +312,209 @@ pub const DEFAULT_LOG_HZ: f64 = 200.0;
 /// `log_hz` per simulated second: every n-th sample, and always the last one so the
 /// recording reaches the end (or the failure) of the run.
 pub fn logged_indices(len: usize, sample_dt: f64, log_hz: f64) -> Vec<usize> {
-    if len == 0 {
-        return Vec::new();
+    let mut schedule = LogSchedule::new(sample_dt, log_hz);
+    schedule.update(len, true);
+    schedule.indices
+}
+
+/// [`logged_indices`] of a sequence that is still growing: the indices are known as the
+/// items arrive, except the last one's, which is logged once the sequence is complete.
+#[derive(Debug, Clone)]
+pub struct LogSchedule {
+    stride: usize,
+    /// The logged indices known so far; [`logged_indices`] once complete.
+    pub indices: Vec<usize>,
+    /// Whether the sequence is over and `indices` is whole.
+    pub complete: bool,
+}
+
+impl LogSchedule {
+    /// A schedule logging about `log_hz` of items spaced `sample_dt` apart, s.
+    pub fn new(sample_dt: f64, log_hz: f64) -> Self {
+        let stride = if log_hz.is_finite() && log_hz > 0.0 {
+            ((1.0 / (log_hz * sample_dt)).round() as usize).max(1)
+        } else {
+            1
+        };
+        Self {
+            stride,
+            indices: Vec::new(),
+            complete: false,
+        }
     }
-    let stride = if log_hz.is_finite() && log_hz > 0.0 {
-        ((1.0 / (log_hz * sample_dt)).round() as usize).max(1)
-    } else {
-        1
-    };
-    let mut indices: Vec<usize> = (0..len).step_by(stride).collect();
-    if indices.last() != Some(&(len - 1)) {
-        indices.push(len - 1);
+
+    /// Bring the indices up to a sequence of `len` items; `complete`: it will not grow.
+    pub fn update(&mut self, len: usize, complete: bool) {
+        if self.complete {
+            return;
+        }
+        let mut next = self.indices.last().map_or(0, |&k| k + self.stride);
+        while next < len {
+            self.indices.push(next);
+            next += self.stride;
+        }
+        if complete {
+            if len > 0 && self.indices.last() != Some(&(len - 1)) {
+                self.indices.push(len - 1);
+            }
+            self.complete = true;
+        }
     }
-    indices
+}
+
+/// One solver's samples as a recorder reads them: a finished trajectory, or a copy that
+/// follows a [`SampleFeed`] while the run goes; with its logged samples known so far.
+pub struct Track<'a, S: Sample> {
+    trajectory: Cow<'a, Trajectory<S>>,
+    feed: Option<&'a SampleFeed<S>>,
+    /// The logged samples.
+    pub schedule: LogSchedule,
+}
+
+impl<'a, S: Sample> Track<'a, S> {
+    /// A finished trajectory, logged at `log_hz`.
+    pub fn whole(trajectory: &'a Trajectory<S>, log_hz: f64) -> Self {
+        let mut schedule = LogSchedule::new(trajectory.sample_dt, log_hz);
+        schedule.update(trajectory.samples.len(), true);
+        Self {
+            trajectory: Cow::Borrowed(trajectory),
+            feed: None,
+            schedule,
+        }
+    }
+
+    /// The samples of `feed` as they come, logged at `log_hz`.
+    pub fn following(feed: &'a SampleFeed<S>, log_hz: f64) -> Self {
+        let trajectory = feed.empty_trajectory();
+        let schedule = LogSchedule::new(trajectory.sample_dt, log_hz);
+        Self {
+            trajectory: Cow::Owned(trajectory),
+            feed: Some(feed),
+            schedule,
+        }
+    }
+
+    /// The samples so far (the whole run once [`Track::complete`]).
+    pub fn trajectory(&self) -> &Trajectory<S> {
+        &self.trajectory
+    }
+
+    /// The logged samples' indices known so far.
+    pub fn indices(&self) -> &[usize] {
+        &self.schedule.indices
+    }
+
+    /// Whether the run is over and every sample is here.
+    pub fn complete(&self) -> bool {
+        self.schedule.complete
+    }
+
+    /// Wait for samples the track lacks, or the end of the run (at once if complete).
+    pub fn advance(&mut self) {
+        if self.complete() {
+            return;
+        }
+        let closed = match self.feed {
+            Some(feed) => feed.follow(self.trajectory.to_mut()),
+            None => true,
+        };
+        self.schedule.update(self.trajectory.samples.len(), closed);
+    }
+}
+
+/// |engine − ODE| of the body position, m, as the engine's samples arrive: (engine sample
+/// index, error) as [`RecordedRun::position_error`] gives it for the whole run, with its
+/// logged entries.
+pub struct ErrorTrack {
+    pairing: PositionErrors,
+    paired: Vec<(usize, f64, f64)>,
+    /// The logged entries of `values`.
+    pub schedule: LogSchedule,
+}
+
+impl ErrorTrack {
+    /// An error series logged at `log_hz` of samples `sample_dt` apart, s.
+    pub fn new(sample_dt: f64, log_hz: f64) -> Self {
+        Self {
+            pairing: PositionErrors::default(),
+            paired: Vec::new(),
+            schedule: LogSchedule::new(sample_dt, log_hz),
+        }
+    }
+
+    /// Pair the engine samples `engine` gained with `reference`'s.
+    pub fn update<S: Sample>(&mut self, reference: &Trajectory<S>, engine: &Track<S>) {
+        self.pairing
+            .extend(reference, engine.trajectory(), &mut self.paired);
+        self.schedule.update(self.paired.len(), engine.complete());
+    }
+
+    /// Entry `i`: (engine sample index, time in s, error in m).
+    pub fn value(&self, i: usize) -> (usize, f64, f64) {
+        self.paired[i]
+    }
+}
+
+/// A run as the recorders write it: the reference trajectory whole (the ODE's, or the
+/// engine's when it ran alone) and, when the engine ran beside the ODE, the engine's
+/// samples from a feed — complete, or as the run makes them.
+pub struct FollowedRun<'a, S: Sample> {
+    /// How the motion is drawn and which series are plotted.
+    pub view: &'a dyn View<S>,
+    /// The reference trajectory, complete.
+    pub reference: &'a Trajectory<S>,
+    /// The engine's samples beside the reference, if it ran.
+    pub engine: Option<&'a SampleFeed<S>>,
+    /// An empty engine trajectory standing for the engine's in the layouts.
+    engine_shape: Option<Trajectory<S>>,
+}
+
+impl<'a, S: Sample> FollowedRun<'a, S> {
+    /// The run of `reference` with `engine` beside it.
+    pub fn new(
+        view: &'a dyn View<S>,
+        reference: &'a Trajectory<S>,
+        engine: Option<&'a SampleFeed<S>>,
+    ) -> Self {
+        Self {
+            view,
+            reference,
+            engine,
+            engine_shape: engine.map(SampleFeed::empty_trajectory),
+        }
+    }
+
+    /// The run as the layouts see it ([`plots`], the blueprint): which solvers ran.
+    pub fn layout(&self) -> RecordedRun<'_, S> {
+        RecordedRun {
+            view: self.view,
+            ode: self.reference,
+            engine: self.engine_shape.as_ref(),
+        }
+    }
+
+    /// Whether `solver`'s body is drawn as a ghost (the ODE beside an engine).
+    pub fn is_ghost(&self, solver: Solver) -> bool {
+        self.engine.is_some() && solver == Solver::Ode
+    }
+
+    /// The top of the strand colour scale, N: the largest strand tension over the
+    /// reference's logged samples ([`Track::whole`] at `log_hz`), at least
+    /// `f64::MIN_POSITIVE`. The reference's alone, so the engine's drawing can be written
+    /// while the engine still runs; the two runs' tensions agree to the validated
+    /// tolerance (docs/validation.md).
+    pub fn max_tension(&self, log_hz: f64) -> f64 {
+        let track = Track::whole(self.reference, log_hz);
+        let mut max = f64::MIN_POSITIVE;
+        for &k in track.indices() {
+            for strand in self.view.pose(&self.reference.samples[k]).strands {
+                if strand.tension.is_finite() {
+                    max = max.max(strand.tension);
+                }
+            }
+        }
+        max
+    }
 }
 
 /// Names of every plotted series of a sample: `state/<column>` for the sample's CSV
@@ -552,25 +728,72 @@ pub enum RecordError {
     },
 }
 
-/// Write every recording `options` asks for.
+/// Write every recording `options` asks for, of a finished run.
 pub fn record<S: Sample>(run: &RecordedRun<S>, options: &RecordOptions) -> Result<(), RecordError> {
-    // The two files are independent: write them at once (measured: recording is most of a
-    // plain run's wall time, and the machine has two cores).
+    let engine = run.engine.map(SampleFeed::complete);
+    record_following(
+        &FollowedRun::new(run.view, run.ode, engine.as_ref()),
+        options,
+    )
+}
+
+/// Write every recording `options` asks for, following the engine's feed while the
+/// engine runs ([`crate::motion::run_following`]).
+pub fn record_following<S: Sample>(
+    run: &FollowedRun<S>,
+    options: &RecordOptions,
+) -> Result<(), RecordError> {
+    // The two files are independent: write them at once, each on a thread of its own at a
+    // lower priority, so that while the engine runs they take the core it leaves free and
+    // not its own (measured: at equal priority the recorders slowed the engine of the
+    // default whirl command from 160 to 230 ms).
     let (mcap_result, rerun_result) = std::thread::scope(|scope| {
-        let mcap = scope.spawn(|| match &options.mcap {
-            Some(path) => mcap::write(path, run, options.log_hz),
-            None => Ok(()),
+        let mcap = scope.spawn(|| {
+            yield_to_the_solvers();
+            match &options.mcap {
+                Some(path) => mcap::write_following(path, run, options.log_hz),
+                None => Ok(()),
+            }
         });
-        let rerun = if options.rrd.is_some() || options.live != rerun::Live::None {
-            rerun::write(options.rrd.as_deref(), &options.live, run, options.log_hz)
-        } else {
-            Ok(())
-        };
-        (mcap.join(), rerun)
+        let rerun = scope.spawn(|| {
+            yield_to_the_solvers();
+            if options.rrd.is_some() || options.live != rerun::Live::None {
+                rerun::write_following(options.rrd.as_deref(), &options.live, run, options.log_hz)
+            } else {
+                Ok(())
+            }
+        });
+        (mcap.join(), rerun.join())
     });
-    mcap_result.unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
-    rerun_result?;
+    let resume = |panic| std::panic::resume_unwind(panic);
+    mcap_result.unwrap_or_else(resume)?;
+    rerun_result.unwrap_or_else(resume)?;
     Ok(())
+}
+
+/// How much nicer a recorder thread is than the solvers (`nice` steps; 19 at most).
+#[cfg(target_os = "linux")]
+const RECORDER_NICENESS: libc::c_int = 10;
+
+/// Lower the calling thread's scheduling priority by [`RECORDER_NICENESS`]. Linux keeps a
+/// nice value per thread (`setpriority(PRIO_PROCESS, 0, …)` sets the caller's), and the
+/// threads it starts — the Rerun SDK's batcher and sink — inherit it. Lowering needs no
+/// privilege; a failure only leaves the priority as it was. Elsewhere: nothing.
+fn yield_to_the_solvers() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: getpriority/setpriority take and return plain integers and touch no memory.
+    unsafe {
+        let current = libc::getpriority(libc::PRIO_PROCESS, 0);
+        let nicer = (current + RECORDER_NICENESS).min(19);
+        libc::setpriority(libc::PRIO_PROCESS, 0, nicer);
+    }
+}
+
+impl RecordOptions {
+    /// Whether anything is to be recorded (a file or a live viewer).
+    pub fn records(&self) -> bool {
+        self.rrd.is_some() || self.mcap.is_some() || self.live != rerun::Live::None
+    }
 }
 
 #[cfg(test)]

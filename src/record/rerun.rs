@@ -13,12 +13,14 @@
 //! are the simulation's alone.
 
 use super::view::ParameterValue;
+use super::view::View;
 use super::{
-    BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError, RecordedRun,
-    TRAIL_COLOR, logged_indices, series_names, series_values, tension_color, trail,
+    BODY_COLOR, FollowedRun, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, PlotLine, RecordError,
+    RecordedRun, TRAIL_COLOR, Track, series_names, series_values, tension_color, trail,
 };
+use crate::feed::SampleFeed;
 use crate::record::AtomicFile;
-use crate::trajectory::{RunEnd, Sample, Trajectory};
+use crate::trajectory::{RunEnd, Sample, Solver, Trajectory};
 use ::rerun::blueprint::components::PanelState;
 use ::rerun::blueprint::{
     Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
@@ -201,6 +203,25 @@ pub fn write<S: Sample>(
     run: &RecordedRun<S>,
     log_hz: f64,
 ) -> Result<(), RecordError> {
+    let engine = run.engine.map(SampleFeed::complete);
+    write_following(
+        path,
+        live,
+        &FollowedRun::new(run.view, run.ode, engine.as_ref()),
+        log_hz,
+    )
+}
+
+/// [`write`], following the engine's samples as they come: the reference's drawing and
+/// series are sent at once, the engine's drawing in blocks of
+/// [`SCENE_ROWS_PER_CHUNK`] logged samples as the run makes them, its series, end and the
+/// error when it is over (they are a small part of the work).
+pub fn write_following<S: Sample>(
+    path: Option<&Path>,
+    live: &Live,
+    run: &FollowedRun<S>,
+    log_hz: f64,
+) -> Result<(), RecordError> {
     let file = match path {
         Some(p) => Some((p, RrdFile::create(p)?)),
         None => None,
@@ -236,14 +257,14 @@ pub fn write<S: Sample>(
     // store info (what `RecordingStreamBuilder::with_default_blueprint` does), it reaches
     // a viewer that has already made a heuristic layout for the recording, and the viewer
     // keeps that (seen in the 0.36.3 web viewer: tests/python/test_viewer.py).
-    let layout = blueprint_messages(run)?;
+    let layout = blueprint_messages(&run.layout())?;
     for sink in &sinks {
         sink.send_all(layout.clone());
     }
     let rec = RecordingStreamBuilder::new(APPLICATION_ID)
         // The id stays random (Rerun's default): two runs of one scene opened together
         // must stay two recordings. An explicit id would also suppress the name.
-        .recording_name(run.stem())
+        .recording_name(run.layout().stem())
         // Explicit: the RERUN=off environment variable must not silently empty a file
         // the user asked for.
         .enabled(true)
@@ -376,7 +397,7 @@ fn circle_points(centre: [f64; 3], radius: f64) -> Vec<[f32; 3]> {
 
 fn log_run<S: Sample>(
     rec: &RecordingStream,
-    run: &RecordedRun<S>,
+    run: &FollowedRun<S>,
     log_hz: f64,
 ) -> Result<(), ::rerun::RecordingStreamError> {
     let view = run.view;
@@ -398,43 +419,63 @@ fn log_run<S: Sample>(
                 .with_colors([PIVOT_COLOR]),
         )?;
     }
-    log_parameters(rec, run)?;
+    log_parameters(rec, view)?;
 
-    let primary = run.primary();
-    let indices = logged_indices(primary.samples.len(), primary.sample_dt, log_hz);
-    let max_tension = run.max_tension(&indices);
-    for trajectory in run.trajectories() {
-        let indices = logged_indices(trajectory.samples.len(), trajectory.sample_dt, log_hz);
-        log_series(rec, run, trajectory, &indices)?;
-        log_scene(rec, run, trajectory, &indices, max_tension)?;
-        log_end(rec, trajectory)?;
-    }
-    if let Some(error) = run.position_error() {
-        let kept: Vec<usize> = logged_indices(error.len(), primary.sample_dt, log_hz);
-        rec.log_static(
-            "plots/error/position",
-            &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
-        )?;
-        for block in kept.chunks(SERIES_ROWS_PER_CHUNK) {
-            let times = block.iter().map(|&i| primary.samples[error[i].0].time());
-            rec.send_columns(
-                "plots/error/position",
-                [
-                    TimeColumn::new_sequence("step", block.iter().map(|&i| error[i].0 as i64)),
-                    TimeColumn::new_duration_secs("sim_time", times),
-                ],
-                Scalars::new(block.iter().map(|&i| error[i].1)).columns_of_unit_batches()?,
-            )?;
+    let max_tension = run.max_tension(log_hz);
+    let mut tracks = vec![Track::whole(run.reference, log_hz)];
+    tracks.extend(run.engine.map(|feed| Track::following(feed, log_hz)));
+    for mut track in tracks {
+        let mut scene = SceneRows::new(run.is_ghost(track.trajectory().solver), max_tension);
+        // The engine's drawing block by block while it runs; the reference's at once.
+        loop {
+            track.advance();
+            scene.log(rec, view, &track)?;
+            if track.complete() {
+                break;
+            }
         }
+        let trajectory = track.trajectory();
+        log_series(rec, view, trajectory, track.indices())?;
+        log_end(rec, trajectory)?;
+        if trajectory.solver == Solver::Engine && run.engine.is_some() {
+            log_error(rec, run.reference, &track, log_hz)?;
+        }
+    }
+    Ok(())
+}
+
+/// |engine − ODE| of the body position as one series, at the logged entries of
+/// [`ErrorTrack`].
+fn log_error<S: Sample>(
+    rec: &RecordingStream,
+    reference: &Trajectory<S>,
+    engine: &Track<S>,
+    log_hz: f64,
+) -> Result<(), ::rerun::RecordingStreamError> {
+    let mut error = super::ErrorTrack::new(engine.trajectory().sample_dt, log_hz);
+    error.update(reference, engine);
+    rec.log_static(
+        "plots/error/position",
+        &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
+    )?;
+    for block in error.schedule.indices.chunks(SERIES_ROWS_PER_CHUNK) {
+        let entries: Vec<(usize, f64, f64)> = block.iter().map(|&i| error.value(i)).collect();
+        rec.send_columns(
+            "plots/error/position",
+            [
+                TimeColumn::new_sequence("step", entries.iter().map(|e| e.0 as i64)),
+                TimeColumn::new_duration_secs("sim_time", entries.iter().map(|e| e.1)),
+            ],
+            Scalars::new(entries.iter().map(|e| e.2)).columns_of_unit_batches()?,
+        )?;
     }
     Ok(())
 }
 
 fn log_parameters<S: Sample>(
     rec: &RecordingStream,
-    run: &RecordedRun<S>,
+    view: &dyn View<S>,
 ) -> Result<(), ::rerun::RecordingStreamError> {
-    let view = run.view;
     let parameters = view.parameters();
     let mut markdown = format!(
         "# {} {}\n\n| parameter | value | unit |\n| --- | --- | --- |\n",
@@ -495,15 +536,15 @@ pub fn series_entity(name: &str) -> &str {
 /// entity ([`series_entity`]) are its instances, in the view's order, each named.
 fn log_series<S: Sample>(
     rec: &RecordingStream,
-    run: &RecordedRun<S>,
+    view: &dyn View<S>,
     trajectory: &Trajectory<S>,
     indices: &[usize],
 ) -> Result<(), ::rerun::RecordingStreamError> {
     let solver = trajectory.solver.name();
-    let names = series_names(run.view);
+    let names = series_names(view);
     let rows: Vec<Vec<f64>> = indices
         .iter()
-        .map(|&k| series_values(run.view, &trajectory.samples[k]))
+        .map(|&k| series_values(view, &trajectory.samples[k]))
         .collect();
     // Entities in the order of their first series, with the columns each holds.
     let mut entities: Vec<(&str, Vec<usize>)> = Vec::new();
@@ -553,28 +594,52 @@ const SERIES_ROWS_PER_CHUNK: usize = 4096;
 
 /// The 3D drawing, one row per logged sample, sent as columns: a row at a time through
 /// `log` cost ~40 µs per sample (the batcher and per-row serialisation), columns a few.
-/// Colours and radii that never change are static.
-fn log_scene<S: Sample>(
-    rec: &RecordingStream,
-    run: &RecordedRun<S>,
-    trajectory: &Trajectory<S>,
-    indices: &[usize],
+/// Colours and radii that never change are static. Rows go in blocks of
+/// [`SCENE_ROWS_PER_CHUNK`] as the track's logged samples become known, the last block
+/// when the track is complete.
+struct SceneRows {
+    ghost: bool,
     max_tension: f64,
-) -> Result<(), ::rerun::RecordingStreamError> {
-    let mut statics = StaticsLogged::default();
-    for start in (0..indices.len()).step_by(SCENE_ROWS_PER_CHUNK) {
-        let end = (start + SCENE_ROWS_PER_CHUNK).min(indices.len());
-        log_scene_rows(
-            rec,
-            run,
-            trajectory,
-            indices,
-            start..end,
+    /// Logged samples already sent.
+    sent: usize,
+    statics: StaticsLogged,
+}
+
+impl SceneRows {
+    fn new(ghost: bool, max_tension: f64) -> Self {
+        Self {
+            ghost,
             max_tension,
-            &mut statics,
-        )?;
+            sent: 0,
+            statics: StaticsLogged::default(),
+        }
     }
-    Ok(())
+
+    /// Send the blocks of `track` that are complete (every remaining row once the track
+    /// is complete).
+    fn log<S: Sample>(
+        &mut self,
+        rec: &RecordingStream,
+        view: &dyn View<S>,
+        track: &Track<S>,
+    ) -> Result<(), ::rerun::RecordingStreamError> {
+        let known = track.indices().len();
+        while known - self.sent >= SCENE_ROWS_PER_CHUNK || (track.complete() && self.sent < known) {
+            let end = (self.sent + SCENE_ROWS_PER_CHUNK).min(known);
+            log_scene_rows(
+                rec,
+                view,
+                self.ghost,
+                track.trajectory(),
+                track.indices(),
+                self.sent..end,
+                self.max_tension,
+                &mut self.statics,
+            )?;
+            self.sent = end;
+        }
+        Ok(())
+    }
 }
 
 /// Which entities of a solver's drawing have had their static radii and colours logged:
@@ -589,9 +654,11 @@ struct StaticsLogged {
 }
 
 /// Rows `rows` of `indices` of the 3D drawing.
+#[allow(clippy::too_many_arguments)]
 fn log_scene_rows<S: Sample>(
     rec: &RecordingStream,
-    run: &RecordedRun<S>,
+    view: &dyn View<S>,
+    ghost: bool,
     trajectory: &Trajectory<S>,
     all: &[usize],
     rows: std::ops::Range<usize>,
@@ -599,9 +666,8 @@ fn log_scene_rows<S: Sample>(
     statics: &mut StaticsLogged,
 ) -> Result<(), ::rerun::RecordingStreamError> {
     let solver = trajectory.solver.name();
-    let ghost = run.is_ghost(trajectory.solver);
     let tint = |c: [u8; 4]| if ghost { GHOST_COLOR } else { c };
-    let radius = run.view.fixed().body_radius as f32;
+    let radius = view.fixed().body_radius as f32;
     let base = format!("world/{solver}");
     let first_row = rows.start;
     let indices = &all[rows];
@@ -613,7 +679,7 @@ fn log_scene_rows<S: Sample>(
     let mut trails = Vec::with_capacity(indices.len());
     for (i, &k) in indices.iter().enumerate() {
         let i = first_row + i;
-        let pose = run.view.pose(&trajectory.samples[k]);
+        let pose = view.pose(&trajectory.samples[k]);
         body.push(f32x3(pose.body));
         leg_counts.push(pose.legs.len());
         legs.extend(pose.legs.iter().map(|l| vec![f32x3(l[0]), f32x3(l[1])]));

@@ -221,7 +221,7 @@ pub fn evaluate<M: Motion>(
         motion::check_work(&scene, spec.solver)?;
         let mut runs = motion::run(&scene, spec.solver);
         for outcome in runs.ode.iter_mut().chain(runs.engine.iter_mut()) {
-            crate::cli::stop_at_non_finite(&mut outcome.trajectory);
+            outcome.trajectory.end_at_non_finite();
             if let RunEnd::Failed { t, reason } = &outcome.trajectory.end {
                 return Err(format!(
                     "{} failed at t = {t} s: {reason}",
