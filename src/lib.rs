@@ -8,6 +8,8 @@
 //! [`outcome::Outcome`] — a [`trajectory::Trajectory`] of samples at a fixed `sample_dt`,
 //! the solver's statistics and the run's events — which [`analysis`] summarises and
 //! [`record`] writes. Analysis and recorders never know which solver made a trajectory.
+//! A command's recordings follow the engine while it runs ([`motion::run_following`]):
+//! its samples reach the recorders through a [`feed::SampleFeed`] as they are made.
 
 pub mod analysis;
 pub mod cli;
