@@ -283,24 +283,6 @@ impl<'a, S: Sample> RecordedRun<'a, S> {
     pub fn primary(&self) -> &'a Trajectory<S> {
         self.engine.unwrap_or(self.ode)
     }
-
-    /// Whether `solver`'s body is drawn as a ghost (the ODE beside an engine).
-    pub fn is_ghost(&self, solver: Solver) -> bool {
-        self.engine.is_some() && solver == Solver::Ode
-    }
-
-    /// |engine − ODE| of the body position at the samples both have, m, with the engine
-    /// sample's index; `None` without an engine trajectory. Samples are paired by time
-    /// ([`crate::analysis::position_errors`]).
-    pub fn position_error(&self) -> Option<Vec<(usize, f64)>> {
-        let engine = self.engine?;
-        Some(
-            crate::analysis::position_errors(self.ode, engine)
-                .into_iter()
-                .map(|(k, _, e)| (k, e))
-                .collect(),
-        )
-    }
 }
 
 /// Default of `--log-hz`: samples logged per simulated second. 200 Hz resolves the
@@ -422,9 +404,8 @@ impl<'a, S: Sample> Track<'a, S> {
     }
 }
 
-/// |engine − ODE| of the body position, m, as the engine's samples arrive: (engine sample
-/// index, error) as [`RecordedRun::position_error`] gives it for the whole run, with its
-/// logged entries.
+/// |engine − ODE| of the body position, m, as the engine's samples arrive (paired by time,
+/// [`crate::analysis::position_errors`]), with its logged entries.
 pub struct ErrorTrack {
     pairing: PositionErrors,
     paired: Vec<(usize, f64, f64)>,
@@ -800,6 +781,30 @@ impl RecordOptions {
 mod tests {
     use super::*;
     use crate::trajectory::{RunEnd, VibrateSample};
+
+    #[test]
+    fn a_growing_schedule_ends_with_the_logged_indices_of_the_whole() {
+        // Every way of cutting 0..len into arrivals gives the whole run's indices, and
+        // before the end no index is announced that the whole run would not log.
+        for len in [0, 1, 4, 5, 6, 11, 12, 101] {
+            let whole = logged_indices(len, 1e-3, 200.0);
+            for step in [1, 2, 3, 5, 64] {
+                let mut schedule = LogSchedule::new(1e-3, 200.0);
+                let mut have = 0;
+                while have < len {
+                    have = (have + step).min(len);
+                    schedule.update(have, false);
+                    assert!(
+                        whole.starts_with(&schedule.indices),
+                        "len {len} step {step}"
+                    );
+                }
+                schedule.update(len, true);
+                assert!(schedule.complete);
+                assert_eq!(schedule.indices, whole, "len {len} step {step}");
+            }
+        }
+    }
 
     #[test]
     fn logged_indices_thin_to_the_rate_and_keep_the_last_sample() {
