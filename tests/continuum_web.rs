@@ -20,7 +20,9 @@ const RADII: [f64; 9] = [1e-4, 0.005, 0.02, 0.0299, 0.0301, 0.05, 0.1, 0.15, 0.1
 fn closed_form_agrees_with_quadrature_of_eq_22_taut_and_partly_slack() {
     let web = ContinuumWeb::paper();
     for r in RADII {
-        let closed = web.radial_force(r, ForceEvaluation::ClosedForm);
+        // The closed form itself: `radial_force` leaves it for the quadrature where its
+        // rounding error estimate is above CLOSED_FORM_MAX_ERROR (here r = 1e-4).
+        let closed = web.radial_force_closed_form(r);
         let quadrature = web.radial_force(r, ForceEvaluation::Quadrature);
         assert!(closed < 0.0, "the force points to the centre at r = {r}");
         assert!(
@@ -177,4 +179,39 @@ fn angular_momentum_and_energy_are_conserved_in_the_central_force() {
     );
     // It starts beyond r = a: part of the hoop goes slack.
     assert!(run.samples.iter().any(|s| s.taut < 1.0));
+}
+
+/// A hoop far larger than the body (issue 13, fuzz seed 13 case 941: ℓ₀ ≥ 10⁶ m crawled):
+/// the force must still be the physics, not rounding noise. As ℓ₀ → ∞ every strand is
+/// parallel to its hoop radius, its stretch is a − r cos θ and eq. (22) becomes
+/// F = 2k ∫_ψ^π (a cos θ − r cos² θ) dθ = −2k (a sin ψ + r((π − ψ)/2 − sin 2ψ/4)), with
+/// cos ψ = a/r where part of the hoop is slack (ψ = 0, F = −πkr, while r ≤ a). The
+/// corrections are of order r/ℓ₀ (4·10⁻¹¹ at ℓ₀ = 10⁹ m). The closed form alone loses
+/// (p/r)² ε of its digits (all of them here); eq. (21)'s p² − ℓ₀² kept none at 10¹⁸ m.
+#[test]
+fn a_hoop_far_larger_than_the_body_gives_the_parallel_strand_limit() {
+    for natural_length in [1e9, 1e12, 1e18] {
+        let web = ContinuumWeb {
+            natural_length,
+            ..ContinuumWeb::paper()
+        };
+        let (a, k) = (web.stretch, web.stiffness);
+        for r in [0.005, 0.02, 0.04, 0.1] {
+            let psi = if r <= a { 0.0 } else { (a / r).acos() };
+            let limit = -2.0
+                * k
+                * (a * psi.sin()
+                    + r * ((std::f64::consts::PI - psi) / 2.0 - (2.0 * psi).sin() / 4.0));
+            assert!(
+                (web.slack_angle(r) - psi).abs() < 1e-9,
+                "ℓ₀ = {natural_length}, r = {r}: ψ = {} against {psi}",
+                web.slack_angle(r)
+            );
+            let force = web.radial_force(r, ForceEvaluation::ClosedForm);
+            assert!(
+                (force / limit - 1.0).abs() < 1e-9,
+                "ℓ₀ = {natural_length}, r = {r}: F = {force} against the limit {limit}"
+            );
+        }
+    }
 }

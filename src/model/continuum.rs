@@ -49,14 +49,35 @@ impl ContinuumWeb {
 
     /// Eq. (21): the strands at hoop angle |θ| < ψ are slack with the body at radius r;
     /// ψ = 0 while all are taut (r ≤ a), rad.
+    ///
+    /// Eq. (21) reads cos ψ = (p² + r² − ℓ₀²)/(2pr); in that form p² − ℓ₀² cancels (at
+    /// ℓ₀ = 10⁶ m only four digits of 2ℓ₀a survive, at 10¹⁸ m none). The same equation,
+    /// |Z − X|² = (p − r)² + 4pr sin²(θ/2) = ℓ₀², gives
+    /// sin²(ψ/2) = (r − a)(2ℓ₀ + a − r)/(4pr), every factor computed to full precision.
     pub fn slack_angle(&self, r: f64) -> f64 {
-        let (p, l0) = (self.hoop_radius(), self.natural_length);
-        if r <= self.stretch {
+        let (a, l0) = (self.stretch, self.natural_length);
+        if r <= a {
             return 0.0;
         }
-        ((p * p + r * r - l0 * l0) / (2.0 * p * r))
-            .clamp(-1.0, 1.0)
-            .acos()
+        let p = self.hoop_radius();
+        let half_sin_sq = (r - a) * (2.0 * l0 + a - r) / (4.0 * p * r);
+        2.0 * half_sin_sq.clamp(0.0, 1.0).sqrt().asin()
+    }
+
+    /// Stretch |Z − X| − ℓ₀ of the strand at hoop angle θ with the body at radius r, m
+    /// (negative where it is slack), and the strand's length |Z − X|, m.
+    ///
+    /// Computed as (|Z − X|² − ℓ₀²)/(|Z − X| + ℓ₀) with
+    /// |Z − X|² − ℓ₀² = (a − r)(2ℓ₀ + a − r) + 4pr sin²(θ/2): the plain difference
+    /// |Z − X| − ℓ₀ of two lengths of order ℓ₀ keeps only the digits of a/ℓ₀, and the
+    /// quadratures of a web with ℓ₀ = 10⁶ m never met their tolerance on that noise
+    /// (docs/reliability.md).
+    fn strand_stretch(&self, r: f64, theta: f64) -> (f64, f64) {
+        let (a, l0, p) = (self.stretch, self.natural_length, self.hoop_radius());
+        let half_sin = (0.5 * theta).sin();
+        let squared_excess = (a - r) * (2.0 * l0 + a - r) + 4.0 * p * r * half_sin * half_sin;
+        let length = ((p - r) * (p - r) + 4.0 * p * r * half_sin * half_sin).sqrt();
+        (squared_excess / (length + l0), length)
     }
 
     /// Taut fraction (π − ψ)/π of the hoop at radius r (the `taut` CSV column).
@@ -75,7 +96,13 @@ impl ContinuumWeb {
             ForceEvaluation::ClosedForm if r >= self.hoop_radius() * (1.0 - 1e-9) => {
                 self.radial_force_quadrature(r)
             }
-            ForceEvaluation::ClosedForm => self.radial_force_closed_form(r),
+            // Where the closed form's terms cancel beyond CLOSED_FORM_MAX_ERROR (a hoop far
+            // larger than the body's radius), the quadrature, whose integrand has no such
+            // cancellation, gives the force to the solver's precision.
+            ForceEvaluation::ClosedForm => match self.closed_form_with_error(r) {
+                (force, error) if error <= CLOSED_FORM_MAX_ERROR => force,
+                _ => self.radial_force_quadrature(r),
+            },
         }
     }
 
@@ -84,34 +111,52 @@ impl ContinuumWeb {
     /// I = (ℓ₀/r)[(p − r)F(δ, s) − (p + r)E(δ, s) + 2pr sin θ/√(p² + r² − 2pr cos θ)] from ψ to π,
     /// s = 2√(pr)/(p + r) (eq. 42). At ψ = 0 this is eq. (43).
     pub fn radial_force_closed_form(&self, r: f64) -> f64 {
+        self.closed_form_with_error(r).0
+    }
+
+    /// [`Self::radial_force_closed_form`] and a bound on its relative rounding error:
+    /// a few ε times the sum of the magnitudes of its terms over the magnitude of the
+    /// result. The terms are of order p·ℓ₀/r and the result of order r, so the form loses
+    /// about (p/r)² ε: 10⁻¹⁴ for the paper's web at r = 4 cm, 10⁻⁷ at ℓ₀ = 10³ m and 10⁻¹
+    /// at ℓ₀ = 10⁶ m, where the solver's steps shrank to nothing on the noise.
+    fn closed_form_with_error(&self, r: f64) -> (f64, f64) {
         let (p, l0, k) = (self.hoop_radius(), self.natural_length, self.stiffness);
         let psi = self.slack_angle(r);
         let m = 4.0 * p * r / ((p + r) * (p + r));
         let complete_k = ellip::ellipk(m).unwrap_or(f64::NAN);
         let complete_e = ellip::ellipe(m).unwrap_or(f64::NAN);
         let mut bracket = (p - r) * complete_k - (p + r) * complete_e;
+        let mut bracket_size = (p - r).abs() * complete_k + (p + r) * complete_e;
         if psi > 0.0 {
-            // Lower limit θ = ψ, where p² + r² − 2pr cos ψ = ℓ₀².
-            let sin_delta_sq =
-                ((p + r) * (p + r) * (1.0 - psi.cos()) / (2.0 * l0 * l0)).clamp(0.0, 1.0);
+            // Lower limit θ = ψ, where p² + r² − 2pr cos ψ = ℓ₀²:
+            // (p + r)²(1 − cos ψ)/(2ℓ₀²) = (p + r)² sin²(ψ/2)/ℓ₀².
+            let half_sin = (0.5 * psi).sin();
+            let sin_delta_sq = ((p + r) * half_sin / l0).powi(2).clamp(0.0, 1.0);
             let delta = sin_delta_sq.sqrt().asin();
             let incomplete_f = ellip::ellipf(delta, m).unwrap_or(f64::NAN);
             let incomplete_e = ellip::ellipeinc(delta, m).unwrap_or(f64::NAN);
-            bracket -=
-                (p - r) * incomplete_f - (p + r) * incomplete_e + 2.0 * p * r * psi.sin() / l0;
+            let edge = 2.0 * p * r * psi.sin() / l0;
+            bracket -= (p - r) * incomplete_f - (p + r) * incomplete_e + edge;
+            bracket_size += (p - r).abs() * incomplete_f + (p + r) * incomplete_e + edge;
         }
         let integral = l0 / r * bracket;
-        -2.0 * k * ((PI - psi) * r + p * psi.sin() + integral)
+        let sum = (PI - psi) * r + p * psi.sin() + integral;
+        let size = (PI - psi) * r + p * psi.sin() + l0 / r * bracket_size;
+        (
+            -2.0 * k * sum,
+            CLOSED_FORM_ROUNDING * f64::EPSILON * size / sum.abs(),
+        )
     }
 
     /// Eq. (22) by adaptive Simpson quadrature over the taut arc [ψ, π], N.
     pub fn radial_force_quadrature(&self, r: f64) -> f64 {
-        let (p, l0, k) = (self.hoop_radius(), self.natural_length, self.stiffness);
+        let (p, k) = (self.hoop_radius(), self.stiffness);
         let psi = self.slack_angle(r);
         let integrand = |theta: f64| {
             let along = r - p * theta.cos();
-            let length = (p * p + r * r - 2.0 * r * p * theta.cos()).sqrt();
-            along - l0 * along / length
+            let (stretch, length) = self.strand_stretch(r, theta);
+            // along·(1 − ℓ₀/|Z − X|), with the stretch computed without cancellation.
+            along * stretch / length
         };
         -2.0 * k * adaptive_simpson(&integrand, psi, PI, 1e-14)
     }
@@ -143,12 +188,12 @@ impl ContinuumWeb {
 
     /// Elastic energy ∫ ½k{|XZ| − ℓ₀}₊² dθ over the hoop at radius r, J (quadrature).
     pub fn potential(&self, r: f64) -> f64 {
-        let (p, l0, k) = (self.hoop_radius(), self.natural_length, self.stiffness);
         let psi = self.slack_angle(r);
         let integrand = |theta: f64| {
-            let stretch = ((p * p + r * r - 2.0 * r * p * theta.cos()).sqrt() - l0).max(0.0);
+            let stretch = self.strand_stretch(r, theta).0.max(0.0);
             stretch * stretch
         };
+        let k = self.stiffness;
         k * adaptive_simpson(&integrand, psi, PI, 1e-16)
     }
 
@@ -200,6 +245,17 @@ pub fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64
     let mut budget = MAX_EVALUATIONS;
     simpson_panel(f, Panel { a, b, fa, fm, fb }, tol, MAX_DEPTH, &mut budget)
 }
+
+/// Largest relative rounding error of the closed form (eqs. 41, 43) that the continuum
+/// force accepts; beyond it the force is the quadrature of eq. (22). The adaptive solver
+/// keeps its steps where the force's noise is below its rtol (an error estimate of order
+/// h·noise·|a| against rtol·|v|), so 10⁻¹² leaves two decades below the default rtol
+/// (10⁻¹⁰); the paper's web reaches it only within 7.5 mm of the centre.
+pub const CLOSED_FORM_MAX_ERROR: f64 = 1e-12;
+
+/// Units of rounding per term in the closed form's error estimate: each term is a
+/// product of a few correctly rounded factors and an elliptic integral good to a few ε.
+const CLOSED_FORM_ROUNDING: f64 = 4.0;
 
 /// Relative accuracy below which [`adaptive_simpson`] does not refine: a few ulps
 /// (8 ε ≈ 1.8e-15), the rounding of a five-point Simpson sum.
@@ -351,6 +407,30 @@ mod tests {
         let value = adaptive_simpson(&f, 0.0, PI, 1e-16);
         assert!((value - 2.0 * a).abs() <= 1e-9 * 2.0 * a, "{value}");
         assert!(calls.get() <= MAX_EVALUATIONS + 3, "{} calls", calls.get());
+    }
+
+    /// The closed form's error estimate is an upper bound on its distance from the
+    /// quadrature (good to ~1e-14 here) wherever it is accepted, and it sends the paper's
+    /// web to the quadrature only within 7.5 mm of the centre.
+    #[test]
+    fn the_closed_form_is_used_only_where_its_error_estimate_allows() {
+        let web = ContinuumWeb::paper();
+        for r in [
+            1e-3, 0.005, 0.0075, 0.01, 0.02, 0.0299, 0.0301, 0.05, 0.1, 0.19,
+        ] {
+            let (closed, error) = web.closed_form_with_error(r);
+            let quadrature = web.radial_force_quadrature(r);
+            let actual = (closed / quadrature - 1.0).abs();
+            assert!(
+                actual <= error + 1e-13,
+                "r = {r}: error {actual:e} > estimate {error:e}"
+            );
+            assert_eq!(
+                error <= CLOSED_FORM_MAX_ERROR,
+                r >= 0.0075,
+                "r = {r}: {error:e}"
+            );
+        }
     }
 
     /// A non-finite integrand ends at once with a non-finite value (no refinement can
