@@ -657,6 +657,80 @@ fn continuum_quadrature_cannot_hang() {
     }
 }
 
+/// A continuum web whose hoop is far larger than the body (fuzz seed 13, case 941:
+/// natural_length = 9.2e18 m; at 1e6 m the run reached t ≈ 2e-6 s in 20 s) runs its
+/// 0.05 s at the speed of the paper's web: the force is no longer rounding noise that the
+/// solver's step control shrinks its steps on (tests/continuum_web.rs checks its value).
+#[test]
+fn a_continuum_web_with_a_huge_natural_length_runs_in_seconds() {
+    let dir = tempfile::tempdir().unwrap();
+    for natural_length in ["1e3", "1e6", "9.2e18"] {
+        std::fs::write(
+            dir.path().join("c.toml"),
+            format!(
+                "[run]\nt_end = 0.05\n[vibrate]\nweb = \"continuum\"\n\
+                 natural_length = {natural_length}\ninitial = [0.04, 0.0, 0.0, 0.8]\n"
+            ),
+        )
+        .unwrap();
+        let started = Instant::now();
+        let output = run_bounded(
+            dir.path(),
+            "vibrate",
+            &[
+                "--scene",
+                "c.toml",
+                "--solver",
+                "ode",
+                "--no-record",
+                "--csv",
+                "out.csv",
+            ],
+            Duration::from_secs(20),
+        )
+        .unwrap_or_else(|| panic!("natural_length = {natural_length}: still running after 20 s"));
+        assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "natural_length = {natural_length}: {:?}",
+            started.elapsed()
+        );
+        let rows = std::fs::read_to_string(dir.path().join("out.csv")).unwrap();
+        assert_eq!(rows.lines().count(), 1 + 51, "every sample to t_end");
+    }
+}
+
+/// A strand web whose ODE would take days (every strand's slack/taut transition is an
+/// exact restart of the solver, and each step evaluates every strand) is refused before
+/// anything runs, with its cost: the event count 2N·ω·t_end/2π of the message is
+/// computed here from ω = √(Nk/m) with eq. (36)'s k and m.
+#[test]
+fn a_strand_web_whose_ode_takes_days_is_refused_with_its_cost() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = run_in(
+        dir.path(),
+        "vibrate",
+        &["--strings", "100000", "--t-end", "1", "--solver", "ode"],
+    );
+    let stderr = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    let strands = 100_000.0;
+    let omega = (strands * webdyn::model::paper::VIBRATE_STIFFNESS
+        / webdyn::model::paper::VIBRATE_MASS)
+        .sqrt();
+    let events = 2.0 * strands * omega * 1.0 / std::f64::consts::TAU;
+    for expected in [
+        "--strings".to_string(),
+        "run.t_end".to_string(),
+        format!("about {events:.1e} slack/taut events"),
+        "strand-force evaluations".to_string(),
+        "--strings inf".to_string(),
+    ] {
+        assert!(stderr.contains(&expected), "{expected:?} in {stderr}");
+    }
+    assert!(files_in(dir.path()).is_empty());
+}
+
 /// A tmpfs of a given size mounted on a fresh folder (a full disk on demand), unmounted
 /// when dropped.
 struct SmallDisk {

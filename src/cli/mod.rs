@@ -211,9 +211,9 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
     if let (SolverChoice::Engine, Some(why)) = (args.solver, unavailable) {
         return Err(CliError::BadInput(format!("--solver engine: {why}")));
     }
-    let warning = motion::check_work(scene, args.solver).map_err(CliError::BadInput)?;
+    let warnings = motion::check_work(scene, args.solver).map_err(CliError::BadInput)?;
     args.check_outputs(scene)?;
-    if let Some(warning) = warning {
+    for warning in warnings {
         eprintln!("{}: {warning}", M::COMMAND);
     }
     let mut runs = motion::run(scene, args.solver);

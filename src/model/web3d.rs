@@ -231,8 +231,9 @@ impl Web3dParams {
         let t = self.leg_tip(j, x, phi);
         let z = self.anchors[j];
         let d = [z[0] - t[0], z[1] - t[1], z[2] - t[2]];
-        // hypot(hypot(dx, dy), dz): with dz = 0 this is eq. (15)'s planar length bit for bit.
-        (d, d[0].hypot(d[1]).hypot(d[2]))
+        // √(dx² + dy² + dz²): with dz = 0 this is eq. (15)'s planar length
+        // (`vibrate::length`) bit for bit.
+        (d, (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
     }
 
     /// Length ℓ_j = |Z_j − T_j| of strand j, m (eq. 5 for §2.2's geometry).

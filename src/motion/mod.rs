@@ -64,6 +64,12 @@ pub trait Motion: View<Self::Sample> + Sized + Sync {
         None
     }
 
+    /// The work of the ODE's events where they dominate it (a web of many strands), if
+    /// so: what [`check_work`] estimates the ODE's cost from.
+    fn ode_event_work(&self) -> Option<EventWork> {
+        None
+    }
+
     /// What a sweep can measure on this motion's runs, beyond [`measure::COMMON`].
     const MEASURES: &'static [measure::MeasureInfo];
 
@@ -148,6 +154,65 @@ pub fn run<M: Motion>(scene: &M, solvers: SolverChoice) -> Runs<M::Sample> {
     Runs { ode, engine }
 }
 
+/// The ODE's work in a web whose every strand's slack/taut transition is an exact event:
+/// the solver restarts at each one (so its order holds across the kink), and every step
+/// evaluates the force of every strand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventWork {
+    /// Strands of the web, each with its own event function.
+    pub strands: usize,
+    /// The fastest angular frequency of the web, rad/s ([`Motion::fastest_frequency`]).
+    pub omega: f64,
+    /// The scene keys and flags that set the strand count, for the message.
+    pub keys: &'static str,
+}
+
+/// Measured per strand event: the restart begins at the run's first step (tens of ns at
+/// these stiffnesses) and grows ×10 a step to the next event, 2.7 steps of 24 force
+/// evaluations (`vibrate --strings 1000 --t-end 0.2`: 42,470 events, 115,955 steps,
+/// 2,770,183 evaluations). Rounded up to 3 × 24.
+pub const EVALUATIONS_PER_EVENT: f64 = 72.0;
+
+/// Most strand-force evaluations an ODE run of a strand web may need: 10¹² at the measured
+/// 3.6 ns each is about an hour, the bound of [`MAX_ENGINE_STEPS`].
+pub const MAX_STRAND_EVALUATIONS: f64 = 1e12;
+
+/// Strand-force evaluations above which a warning names the cost: 10¹⁰, about half a
+/// minute at 3.6 ns each.
+pub const WARN_STRAND_EVALUATIONS: f64 = 1e10;
+
+/// Time of one strand-force evaluation, s, measured at 1000 strands (10.0 s for 2.77·10⁹):
+/// only to put the estimate in words.
+const STRAND_EVALUATION_SECONDS: f64 = 3.6e-9;
+
+impl EventWork {
+    /// Events of a run of `t_end`, s: at most two per strand (slack, taut again) per
+    /// period of ω. An upper estimate: √(Σk/m) bounds the web's frequencies, and not every
+    /// strand goes slack (measured 42,470 against the estimate's 107,000 at 1000 strands).
+    pub fn events(&self, t_end: f64) -> f64 {
+        2.0 * self.strands as f64 * self.omega * t_end / std::f64::consts::TAU
+    }
+
+    /// Strand-force evaluations of a run of `t_end`, s: events × [`EVALUATIONS_PER_EVENT`]
+    /// × strands. It grows with the square of the strands (more events, each dearer).
+    pub fn evaluations(&self, t_end: f64) -> f64 {
+        self.events(t_end) * EVALUATIONS_PER_EVENT * self.strands as f64
+    }
+}
+
+/// A duration, s, in the unit that reads best.
+fn duration_words(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else if seconds < 3.0 * 86400.0 {
+        format!("{:.0} h", seconds / 3600.0)
+    } else {
+        format!("{:.1e} days", seconds / 86400.0)
+    }
+}
+
 /// Most engine steps a run may ask for: 10⁹ steps are ≈ 1 hour of rapier stepping on these
 /// machines (a whirl step is a few µs), far beyond any figure of the paper (≤ 10⁵ steps).
 pub const MAX_ENGINE_STEPS: f64 = 1e9;
@@ -163,9 +228,53 @@ pub const MAX_PERIODS: f64 = 1e7;
 pub const WARN_FREQUENCY_ERROR: f64 = 1e-4;
 
 /// Refuse, before anything runs, a scene whose cost is unbounded for the chosen solvers
-/// or whose engine step is unstable; return a warning when the step is stable but too
-/// coarse for the fastest frequency. `Err` is the message of a bad input (exit 2).
-pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<String>, String> {
+/// or whose engine step is unstable; return warnings when the step is stable but too
+/// coarse for the fastest frequency, or when the ODE's strand events will take long.
+/// `Err` is the message of a bad input (exit 2).
+pub fn check_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Vec<String>, String> {
+    // The frequency and run-length checks first: their messages name a non-finite ω
+    // or an unbounded period count, which the event estimate would only repeat as "inf".
+    let steps = check_steps(scene, solvers)?;
+    let events = check_event_work(scene, solvers)?;
+    Ok(events.into_iter().chain(steps).collect())
+}
+
+/// The ODE's cost in a web of many strands ([`EventWork`]): refused above
+/// [`MAX_STRAND_EVALUATIONS`], a warning above [`WARN_STRAND_EVALUATIONS`].
+fn check_event_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<String>, String> {
+    let Some(work) = scene.ode_event_work().filter(|_| solvers.runs_ode()) else {
+        return Ok(None);
+    };
+    let t_end = scene.run_settings().t_end;
+    let evaluations = work.evaluations(t_end);
+    let cost = format!(
+        "{} strands ({}) over run.t_end = {t_end} s: about {:.1e} slack/taut events (two \
+         per strand per period of ω = {:.4e} rad/s), each an exact restart of the ODE \
+         solver over all strands: up to ≈ {evaluations:.1e} strand-force evaluations (up to ≈ {} \
+         here; measured 2.5 to 5 times fewer)",
+        work.strands,
+        work.keys,
+        work.events(t_end),
+        work.omega,
+        duration_words(evaluations * STRAND_EVALUATION_SECONDS),
+    );
+    let remedy = "use fewer strands, a shorter t_end, --solver engine, or --strings inf (the \
+                  continuum limit of many strands)";
+    if evaluations.is_nan() || evaluations > MAX_STRAND_EVALUATIONS {
+        return Err(format!(
+            "{cost}; at most {MAX_STRAND_EVALUATIONS:e} (≈ an hour): {remedy}"
+        ));
+    }
+    if evaluations > WARN_STRAND_EVALUATIONS {
+        return Ok(Some(format!(
+            "warning: the ODE will be slow: {cost}; {remedy}"
+        )));
+    }
+    Ok(None)
+}
+
+/// The checks on the fastest frequency, the run length and the engine step.
+fn check_steps<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<String>, String> {
     let run = scene.run_settings();
     let omega = scene.fastest_frequency().filter(|w| *w > 0.0);
     // Each value passed its own range, but together they overflow (mass = 1e-320 kg gives

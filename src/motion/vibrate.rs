@@ -129,6 +129,16 @@ impl Motion for VibrateScene {
             Web::Continuum(web) => Some(web.fastest_frequency()),
         }
     }
+    fn ode_event_work(&self) -> Option<super::EventWork> {
+        match &self.web {
+            Web::Strands(web) => Some(super::EventWork {
+                strands: web.strand_count(),
+                omega: web.fastest_frequency(),
+                keys: "vibrate.strings or --strings, or vibrate.anchors",
+            }),
+            Web::Continuum(_) => None,
+        }
+    }
     fn run_engine(&self, settings: &engine::EngineSettings) -> Outcome<VibrateSample> {
         match &self.web {
             Web::Strands(web) => engine::vibrate::run(
