@@ -59,9 +59,10 @@ fn toml_value(rng: &mut Rng) -> String {
         "1000.5",
         "0.5",
         "3",
-        // Not 100: a 100-strand web3d scene with the damping strategy takes ~30 s of ODE
-        // for 0.05 s (the sliding motion's events; an open defect, docs/reliability.md,
-        // found by this harness with seed 20800).
+        // A 100-strand web3d scene with the damping strategy took ~30 s of ODE for 0.05 s
+        // (seed 20800): the sliding posture's bisection at every right-hand side, now a
+        // closed form for planar webs (docs/reliability.md).
+        "100",
         "9223372036854775807",
         "true",
         "\"x\"",

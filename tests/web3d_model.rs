@@ -742,3 +742,61 @@ fn with_gravity_the_sliding_posture_moves_and_the_slides_end() {
     }
     assert!(postures.1 - postures.0 > 0.1, "φ* moved over {postures:?}");
 }
+
+/// The sliding posture's closed form φ* = asin(z/h) (every anchor in the plane, no normal
+/// load) is the bisection's root: the normal force vanishes there, and the bisection
+/// between the two postures lands on it to rounding. With gravity along n the closed
+/// form does not hold and is not used.
+#[test]
+fn the_sliding_posture_in_a_planar_web_is_asin_z_over_h() {
+    let mut params = Web3dParams::paper();
+    params.strategy = Web3dStrategy::Damp;
+    params.anchors = Web3dParams::regular(
+        100,
+        params.mass,
+        params.stiffness[0],
+        params.natural_length,
+        0.03,
+        params.leg_length,
+        params.phi_plus,
+        params.phi_minus,
+        Web3dStrategy::Damp,
+    )
+    .anchors;
+    params.stiffness = vec![params.stiffness[0]; 100];
+    let h = params.leg_length;
+    let (lo, hi) = (
+        params.phi_minus.min(params.phi_plus),
+        params.phi_minus.max(params.phi_plus),
+    );
+    let mut checked = 0;
+    for (x, y, z) in [(0.02, 0.05, 0.2), (0.0, 0.0, 0.5), (-0.03, 0.01, 0.1)] {
+        let x = [x, y, z * h * lo.sin().max(hi.sin())];
+        let v = [0.1, -0.2, 0.0];
+        let Some(phi) = params.planar_balance(x, v) else {
+            panic!("{x:?}: every anchor is in the plane")
+        };
+        assert!((phi - (x[2] / h).asin()).abs() == 0.0);
+        if !(lo <= phi && phi <= hi) {
+            continue;
+        }
+        checked += 1;
+        let bisection = params.sliding_posture_bisection(x, v);
+        assert!(
+            (params.sliding_posture(x, v) - bisection).abs() < 1e-14,
+            "{x:?}"
+        );
+        let scale: f64 = params
+            .web_force(x, params.phi_plus)
+            .iter()
+            .map(|f| f.abs())
+            .sum();
+        assert!(
+            params.normal_force(x, v, phi).abs() < 1e-12 * scale,
+            "{x:?}"
+        );
+    }
+    assert!(checked >= 2, "the states lie between the two postures");
+    params.gravity = [0.0, 0.0, -9.81];
+    assert_eq!(params.planar_balance([0.0, 0.0, 0.001], [0.0; 3]), None);
+}

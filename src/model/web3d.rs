@@ -442,7 +442,41 @@ impl Web3dParams {
     /// The Filippov sliding posture φ* between the two postures at which the normal force
     /// vanishes, rad (bisection; the bracket holds at a Filippov point by definition). For
     /// §2.2's geometry, and any web with anchors in the plane and no gravity, φ* = asin(z/h).
+    ///
+    /// The sliding field calls this at every evaluation of its right-hand side, and the
+    /// bisection's ≈ 55 halvings are each a force over every strand: that was 82 % of a
+    /// 100-strand damping run (`perf`; 4.9 s for 0.1 s). So where that closed form holds
+    /// ([`Self::planar_balance`]) it is used, and the bisection only elsewhere.
     pub fn sliding_posture(&self, x: [f64; 3], v: [f64; 3]) -> f64 {
+        let (a, b) = (self.posture(-1.0), self.posture(1.0));
+        match self.planar_balance(x, v) {
+            Some(phi) if a.min(b) <= phi && phi <= a.max(b) => phi,
+            _ => self.sliding_posture_bisection(x, v),
+        }
+    }
+
+    /// φ* = asin(z/h) where it is the one root of the normal force: every anchor in the
+    /// plane, no normal load from gravity or damping (g·n = 0; c = 0 or v_n = 0), |z| ≤ h,
+    /// and a strand taut there. Every leg direction u_j lies in the plane, so every tip
+    /// is at height z − h sin φ, the normal force is −(z − h sin φ) Σ T_j/ℓ_j, and it
+    /// vanishes exactly where the tips reach the plane. `None` where that does not hold.
+    pub fn planar_balance(&self, x: [f64; 3], v: [f64; 3]) -> Option<f64> {
+        let no_normal_load =
+            dot(self.gravity, NORMAL) == 0.0 && (self.damping == 0.0 || dot(v, NORMAL) == 0.0);
+        let ratio = x[2] / self.leg_length;
+        if !(no_normal_load && self.leg_length > 0.0 && ratio.abs() <= 1.0)
+            || self.anchors.iter().any(|z| dot(*z, NORMAL) != 0.0)
+        {
+            return None;
+        }
+        let phi = ratio.asin();
+        (0..self.strand_count())
+            .any(|j| self.strand(j, x, phi).1 > self.natural_length)
+            .then_some(phi)
+    }
+
+    /// [`Self::sliding_posture`] by bisection between the two postures, for any web.
+    pub fn sliding_posture_bisection(&self, x: [f64; 3], v: [f64; 3]) -> f64 {
         let (mut a, mut b) = (self.posture(-1.0), self.posture(1.0));
         let (mut fa, fb) = (self.normal_force(x, v, a), self.normal_force(x, v, b));
         if fa == 0.0 {
