@@ -122,14 +122,24 @@ impl Motion for VibrateScene {
             ),
         }
     }
-    /// The strand web on the engine. Callers check [`Motion::engine_unavailable`] first;
-    /// the continuum web has no engine form, and gives an empty failed run.
     fn fastest_frequency(&self) -> Option<f64> {
         match &self.web {
             Web::Strands(web) => Some(web.fastest_frequency()),
             Web::Continuum(web) => Some(web.fastest_frequency()),
         }
     }
+    fn ode_event_work(&self) -> Option<super::EventWork> {
+        match &self.web {
+            Web::Strands(web) => Some(super::EventWork {
+                strands: web.strand_count(),
+                omega: web.fastest_frequency(),
+                keys: "vibrate.strings or --strings, or vibrate.anchors",
+            }),
+            Web::Continuum(_) => None,
+        }
+    }
+    /// The strand web on the engine. Callers check [`Motion::engine_unavailable`] first;
+    /// the continuum web has no engine form, and gives an empty failed run.
     fn run_engine(
         &self,
         settings: &engine::EngineSettings,
