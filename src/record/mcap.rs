@@ -325,34 +325,114 @@ fn layout(names: &[String]) -> Vec<Node> {
     nodes
 }
 
-fn layout_properties(nodes: &[Node]) -> Map<String, Value> {
-    nodes
-        .iter()
-        .map(|node| match node {
-            // One type: Foxglove's parser refuses a list of types. A non-finite value
-            // (JSON has no NaN) is left out of its message.
-            Node::Leaf { key, .. } => (key.clone(), json!({ "type": "number" })),
-            Node::Group { key, children } => (
-                key.clone(),
-                json!({ "type": "object", "properties": layout_properties(children) }),
-            ),
-        })
-        .collect()
+/// The JSON schema of the state messages of a layout, written straight from the layout:
+/// a `serde_json::Value` tree of it cost ~1.5 KB per strand (one map per tension; 15 MB at
+/// 10,000 strands), this a few bytes. Keys come out sorted, as serde_json's maps give them,
+/// so the text is the tree's.
+struct StateSchema<'a> {
+    title: &'a str,
+    nodes: &'a [Node],
 }
 
-/// The JSON schema of the state messages of `layout`.
-fn state_schema(title: &str, nodes: &[Node]) -> Value {
-    let mut properties = layout_properties(nodes);
-    properties.insert("timestamp".into(), time_schema());
-    properties.insert(
-        "t".into(),
-        json!({ "type": "number", "description": "simulated time, s" }),
-    );
-    properties.insert(
-        "step".into(),
-        json!({ "type": "integer", "description": "sample index" }),
-    );
-    json!({ "title": title, "type": "object", "properties": properties })
+impl Serialize for StateSchema<'_> {
+    fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+        use serde::ser::SerializeMap;
+        let extra = [
+            ("timestamp", time_schema()),
+            (
+                "t",
+                json!({ "type": "number", "description": "simulated time, s" }),
+            ),
+            (
+                "step",
+                json!({ "type": "integer", "description": "sample index" }),
+            ),
+        ];
+        let mut map = serializer.serialize_map(Some(3))?;
+        map.serialize_entry(
+            "properties",
+            &SchemaProperties {
+                nodes: self.nodes,
+                extra: &extra,
+            },
+        )?;
+        map.serialize_entry("title", self.title)?;
+        map.serialize_entry("type", "object")?;
+        map.end()
+    }
+}
+
+/// The `properties` of one level of the state schema: a number per leaf (one type:
+/// Foxglove's parser refuses a list of types; a non-finite value is left out of its
+/// message), an object per group, and `extra` entries; sorted by key.
+struct SchemaProperties<'a> {
+    nodes: &'a [Node],
+    extra: &'a [(&'a str, Value)],
+}
+
+impl Serialize for SchemaProperties<'_> {
+    fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+        use serde::ser::SerializeMap;
+        enum Entry<'a> {
+            Number,
+            Group(&'a [Node]),
+            Extra(&'a Value),
+        }
+        let mut entries: Vec<(&str, Entry)> = self
+            .nodes
+            .iter()
+            .map(|node| match node {
+                Node::Leaf { key, .. } => (key.as_str(), Entry::Number),
+                Node::Group { key, children } => (key.as_str(), Entry::Group(children)),
+            })
+            .chain(self.extra.iter().map(|(k, v)| (*k, Entry::Extra(v))))
+            .collect();
+        entries.sort_by(|a, b| a.0.cmp(b.0));
+        let mut map = serializer.serialize_map(Some(entries.len()))?;
+        for (key, entry) in entries {
+            match entry {
+                Entry::Number => map.serialize_entry(key, &NumberSchema)?,
+                Entry::Extra(value) => map.serialize_entry(key, value)?,
+                Entry::Group(children) => map.serialize_entry(
+                    key,
+                    &GroupSchema {
+                        properties: SchemaProperties {
+                            nodes: children,
+                            extra: &[],
+                        },
+                    },
+                )?,
+            }
+        }
+        map.end()
+    }
+}
+
+/// `{"type": "number"}`.
+struct NumberSchema;
+
+impl Serialize for NumberSchema {
+    fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(1))?;
+        map.serialize_entry("type", "number")?;
+        map.end()
+    }
+}
+
+/// `{"properties": …, "type": "object"}` of a group.
+struct GroupSchema<'a> {
+    properties: SchemaProperties<'a>,
+}
+
+impl Serialize for GroupSchema<'_> {
+    fn serialize<Z: serde::Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(2))?;
+        map.serialize_entry("properties", &self.properties)?;
+        map.serialize_entry("type", "object")?;
+        map.end()
+    }
 }
 
 /// One state message: written straight from the values, without building a JSON tree.
@@ -516,9 +596,9 @@ impl<W: Write + Seek> McapOut<W> {
         &mut self,
         topic: &str,
         schema_name: &str,
-        schema: &Value,
+        schema: &impl Serialize,
     ) -> ::mcap::McapResult<u16> {
-        let data = serde_json::to_vec(schema).expect("a JSON value serialises");
+        let data = serde_json::to_vec(schema).expect("a JSON schema serialises");
         let schema_id = self.writer.add_schema(schema_name, "jsonschema", &data)?;
         self.writer
             .add_channel(schema_id, topic, "json", &BTreeMap::new())
@@ -595,7 +675,10 @@ impl<W: Write + Seek> McapOut<W> {
         let max_tension = run.max_tension(log_hz);
         let nodes = layout(&series_names(view));
         let state_name = format!("webdyn.{}.State", view.command());
-        let state_schema = state_schema(&state_name, &nodes);
+        let state_schema = StateSchema {
+            title: &state_name,
+            nodes: &nodes,
+        };
         let mut tracks = vec![Track::whole(run.reference, log_hz)];
         tracks.extend(run.engine.map(|feed| Track::following(feed, log_hz)));
         let mut streams = Vec::new();
@@ -1110,4 +1193,63 @@ fn round_to(v: f64, step: f64) -> f64 {
     let r = (v / unit).round() * unit;
     // Clear the binary noise of the product (0.30000000000000004).
     format!("{r:.12}").parse::<f64>().unwrap_or(r) + 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The schema as a `serde_json::Value` tree, the way it was built before
+    /// [`StateSchema`]: the text the streamed schema must give.
+    fn tree(title: &str, nodes: &[Node]) -> Value {
+        fn properties(nodes: &[Node]) -> Map<String, Value> {
+            nodes
+                .iter()
+                .map(|node| match node {
+                    Node::Leaf { key, .. } => (key.clone(), json!({ "type": "number" })),
+                    Node::Group { key, children } => (
+                        key.clone(),
+                        json!({ "type": "object", "properties": properties(children) }),
+                    ),
+                })
+                .collect()
+        }
+        let mut p = properties(nodes);
+        p.insert("timestamp".into(), time_schema());
+        p.insert(
+            "t".into(),
+            json!({ "type": "number", "description": "simulated time, s" }),
+        );
+        p.insert(
+            "step".into(),
+            json!({ "type": "integer", "description": "sample index" }),
+        );
+        json!({ "title": title, "type": "object", "properties": p })
+    }
+
+    #[test]
+    fn the_streamed_state_schema_is_the_json_trees_text() {
+        // Keys on both sides of the fixed ones ("step", "t", "timestamp") and groups at two
+        // depths, out of order, so the sorting is exercised.
+        let names: Vec<String> = [
+            "state/x",
+            "zeta",
+            "tension/strand_10",
+            "energy",
+            "tension/strand_2",
+            "state/a/b",
+            "u",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let nodes = layout(&names);
+        let streamed = serde_json::to_string(&StateSchema {
+            title: "webdyn.test.State",
+            nodes: &nodes,
+        })
+        .unwrap();
+        let expected = serde_json::to_string(&tree("webdyn.test.State", &nodes)).unwrap();
+        assert_eq!(streamed, expected);
+    }
 }
