@@ -799,4 +799,30 @@ fn the_sliding_posture_in_a_planar_web_is_asin_z_over_h() {
     assert!(checked >= 2, "the states lie between the two postures");
     params.gravity = [0.0, 0.0, -9.81];
     assert_eq!(params.planar_balance([0.0, 0.0, 0.001], [0.0; 3]), None);
+
+    // With gravity along n there is no closed form: the root finder (regula falsi,
+    // Illinois) must land where the normal force changes sign, to the last bits — the
+    // neighbouring floats on either side have forces of opposite signs (or zero).
+    let mut bracketed = 0;
+    for (x, y, z) in [(0.02, 0.05, 0.2), (0.0, 0.0, 0.5), (-0.03, 0.01, 0.1)] {
+        let x = [x, y, z * h * lo.sin().max(hi.sin())];
+        let v = [0.1, -0.2, 0.0];
+        let (fa, fb) = (params.normal_force(x, v, lo), params.normal_force(x, v, hi));
+        if fa.signum() == fb.signum() {
+            continue;
+        }
+        bracketed += 1;
+        let phi = params.sliding_posture(x, v);
+        assert!(lo <= phi && phi <= hi, "{x:?}: {phi} outside the postures");
+        let below = params.normal_force(x, v, phi - 4.0 * f64::EPSILON * phi.abs().max(1.0));
+        let above = params.normal_force(x, v, phi + 4.0 * f64::EPSILON * phi.abs().max(1.0));
+        assert!(
+            below == 0.0 || above == 0.0 || below.signum() != above.signum(),
+            "{x:?}: no sign change of the normal force within 4 ulp of {phi}"
+        );
+    }
+    assert!(
+        bracketed >= 1,
+        "a state with a Filippov point under gravity"
+    );
 }

@@ -475,30 +475,72 @@ impl Web3dParams {
             .then_some(phi)
     }
 
-    /// [`Self::sliding_posture`] by bisection between the two postures, for any web.
+    /// [`Self::sliding_posture`] for any web: the root of the normal force between the two
+    /// postures, to the last bits, by the Illinois variant of regula falsi — a secant step
+    /// inside the bracket, halving the weight of an end kept twice so it converges
+    /// superlinearly, and a halving whenever the bracket did not shrink by half in a step,
+    /// so it is never slower than bisection. The normal force is piecewise smooth in φ
+    /// (strands going slack or taut are kinks); the bracket keeps the root wherever it is.
+    /// Bisection alone took ≈ 55 halvings, each a force over every strand (a 100-strand
+    /// web with gravity along n: 6.3 s for 0.1 s).
     pub fn sliding_posture_bisection(&self, x: [f64; 3], v: [f64; 3]) -> f64 {
         let (mut a, mut b) = (self.posture(-1.0), self.posture(1.0));
-        let (mut fa, fb) = (self.normal_force(x, v, a), self.normal_force(x, v, b));
+        let (mut fa, mut fb) = (self.normal_force(x, v, a), self.normal_force(x, v, b));
         if fa == 0.0 {
             return a;
         }
         if fb == 0.0 || fa.signum() == fb.signum() {
             return b;
         }
+        // Which end was kept by the last step: -1 for a, 1 for b, 0 for none.
+        let mut kept = 0;
         for _ in 0..200 {
+            let width = (b - a).abs();
+            let secant = b - fb * (b - a) / (fb - fa);
             let mid = 0.5 * (a + b);
             if mid == a || mid == b {
                 break;
             }
-            let fm = self.normal_force(x, v, mid);
+            // The secant point unless it leaves the bracket (rounding) or sits on an end.
+            let inside = secant.is_finite() && (secant - a) * (secant - b) < 0.0;
+            let m = if inside { secant } else { mid };
+            let fm = self.normal_force(x, v, m);
             if fm == 0.0 {
-                return mid;
+                return m;
             }
             if fm.signum() == fa.signum() {
-                a = mid;
+                a = m;
                 fa = fm;
+                if kept == 1 {
+                    fb *= 0.5;
+                }
+                kept = 1;
             } else {
-                b = mid;
+                b = m;
+                fb = fm;
+                if kept == -1 {
+                    fa *= 0.5;
+                }
+                kept = -1;
+            }
+            if (b - a).abs() > 0.5 * width {
+                // A slow secant step: halve as bisection would, from the new bracket.
+                let mid = 0.5 * (a + b);
+                if mid == a || mid == b {
+                    break;
+                }
+                let fm = self.normal_force(x, v, mid);
+                if fm == 0.0 {
+                    return mid;
+                }
+                if fm.signum() == fa.signum() {
+                    a = mid;
+                    fa = fm;
+                } else {
+                    b = mid;
+                    fb = fm;
+                }
+                kept = 0;
             }
         }
         0.5 * (a + b)
