@@ -14,6 +14,7 @@
 pub mod driver;
 pub mod shake;
 pub mod strand;
+pub mod turning;
 pub mod vibrate;
 pub mod web3d;
 pub mod whirl;

@@ -10,6 +10,7 @@
 
 use super::driver::{self, EngineScene, Finish, Stepping};
 use super::strand::{StrandBuilder, StrandSet};
+use super::turning;
 use super::{EngineSettings, Vector};
 use crate::feed::SampleFeed;
 use crate::model::shake::{ShakeInitial, ShakeParams};
@@ -183,19 +184,11 @@ impl EngineScene for ShakeWorld<'_> {
             return;
         }
         // A turning point: the controller senses its velocity change sign, here at the end
-        // of a step. It locates the turning point within the step from the velocity and the
-        // force it had, t* = t − δ with δ = v m / F, and the switch takes effect from t*: the
-        // state is corrected as if the new force had acted over the last δ
-        // (x += ½Δa δ², v += Δa δ). Without this, switching late by up to one step shifts
-        // every later swing in time — an O(dt) position error (docs/validation.md).
+        // of a step, and the switch takes effect from where it was (src/engine/turning.rs).
         let a_old = f_old / m;
-        let delay = if a_old != 0.0 {
-            (v / a_old).clamp(0.0, dt)
-        } else {
-            0.0
-        };
+        let delay = turning::delay(v, a_old, dt);
         let t_turn = t - delay;
-        let x_turn = x - v * delay + 0.5 * a_old * delay * delay;
+        let (x_turn, _) = turning::back(x, v, a_old, delay);
         let next = params.departure(x_turn, d);
         let phi_after = match next {
             Some(next) => params.posture(next),
@@ -227,8 +220,7 @@ impl EngineScene for ShakeWorld<'_> {
             self.world.bodies[self.body].set_translation(Vector::new(x_turn, 0.0, 0.0), true);
             self.apply_forces();
             let a_new = self.force() / m;
-            let dv = (a_new - a_old) * delay;
-            (x + 0.5 * dv * delay, v + dv)
+            turning::switched(x, v, a_old, a_new, delay)
         } else {
             (x_turn, 0.0)
         };

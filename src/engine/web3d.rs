@@ -9,6 +9,7 @@
 
 use super::driver::{self, EngineScene, Finish, Stepping};
 use super::strand::{StrandBuilder, StrandSet};
+use super::turning;
 use super::{EngineSettings, Vector, array, vector};
 use crate::feed::SampleFeed;
 use crate::model::web3d::{Web3dInitial, Web3dParams, Web3dStrategy};
@@ -256,20 +257,13 @@ impl EngineScene for Web3dWorld<'_> {
         if v_n * d > 0.0 {
             return;
         }
-        // A turning point of the out-of-plane velocity, sensed at the end of a step: it is
-        // located within the step from the velocity and force, t* = t − δ with
-        // δ = v_n m / F_n, and the switch takes effect from t* (the shake's controller, on
-        // the normal component; docs/validation.md).
+        // A turning point of the out-of-plane velocity, sensed at the end of a step: the
+        // switch takes effect from where it was (src/engine/turning.rs, on the normal
+        // component).
         let a_old = f_old / m;
-        let a_n = a_old.dot(NORMAL);
-        let delay = if a_n != 0.0 {
-            (v_n / a_n).clamp(0.0, dt)
-        } else {
-            0.0
-        };
+        let delay = turning::delay(v_n, a_old.dot(NORMAL), dt);
         let t_turn = t - delay;
-        let x_turn = x - v * delay + a_old * (0.5 * delay * delay);
-        let v_turn = v - a_old * delay;
+        let (x_turn, v_turn) = turning::back(x, v, a_old, delay);
         let Some(n) = params.departure(array(x_turn), array(v_turn), d) else {
             self.filippov(t_turn, array(x_turn), array(v_turn));
             return;
@@ -288,8 +282,7 @@ impl EngineScene for Web3dWorld<'_> {
         self.world.bodies[self.body].set_translation(x_turn, true);
         self.apply_forces();
         let a_new = self.force() / m;
-        let dv = (a_new - a_old) * delay;
-        let (x_new, v_new) = (x + dv * (0.5 * delay), v + dv);
+        let (x_new, v_new) = turning::switched(x, v, a_old, a_new, delay);
         self.world.bodies[self.body].set_translation(x_new, true);
         self.apply_forces();
         // Back to the leapfrog's stored half-step velocity.
