@@ -49,9 +49,9 @@ impl<S: Sample> SampleFeed<S> {
         feed
     }
 
-    /// The solver whose samples these are.
-    pub fn solver(&self) -> Solver {
-        self.solver
+    /// Spacing of the samples, s.
+    pub fn sample_dt(&self) -> f64 {
+        self.sample_dt
     }
 
     /// An empty trajectory of this feed's solver and spacing, to [`SampleFeed::follow`]

@@ -31,22 +31,12 @@ fn entity_paths(chunks: &[Chunk]) -> BTreeSet<String> {
     chunks.iter().map(|c| c.entity_path().to_string()).collect()
 }
 
-/// Every (sim_time ns, scalar) logged at `entity`.
+/// Every (sim_time ns, scalar) logged at `entity`: its first instance.
 fn scalars(chunks: &[Chunk], entity: &str) -> Vec<(i64, f64)> {
-    let component = rerun::Scalars::descriptor_scalars().component;
-    let mut values = Vec::new();
-    for chunk in chunks
-        .iter()
-        .filter(|c| c.entity_path().to_string() == entity)
-    {
-        let times = chunk.iter_component_indices("sim_time".into(), component);
-        let data = chunk.iter_component::<rerun::components::Scalar>(component);
-        for ((time, _), batch) in times.zip(data) {
-            values.push((time.as_i64(), batch[0].0.0));
-        }
-    }
-    values.sort_by_key(|v| v.0);
-    values
+    instances(chunks, entity)
+        .into_iter()
+        .map(|(time, values)| (time, values[0]))
+        .collect()
 }
 
 /// Every instance of an entity's scalars per `sim_time`, in time order.

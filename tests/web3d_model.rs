@@ -781,7 +781,7 @@ fn the_sliding_posture_in_a_planar_web_is_asin_z_over_h() {
             continue;
         }
         checked += 1;
-        let bisection = params.sliding_posture_bisection(x, v);
+        let bisection = params.sliding_posture_bracketed(x, v);
         assert!(
             (params.sliding_posture(x, v) - bisection).abs() < 1e-14,
             "{x:?}"

@@ -451,7 +451,7 @@ impl Web3dParams {
         let (a, b) = (self.posture(-1.0), self.posture(1.0));
         match self.planar_balance(x, v) {
             Some(phi) if a.min(b) <= phi && phi <= a.max(b) => phi,
-            _ => self.sliding_posture_bisection(x, v),
+            _ => self.sliding_posture_bracketed(x, v),
         }
     }
 
@@ -483,7 +483,7 @@ impl Web3dParams {
     /// (strands going slack or taut are kinks); the bracket keeps the root wherever it is.
     /// Bisection alone took ≈ 55 halvings, each a force over every strand (a 100-strand
     /// web with gravity along n: 6.3 s for 0.1 s).
-    pub fn sliding_posture_bisection(&self, x: [f64; 3], v: [f64; 3]) -> f64 {
+    pub fn sliding_posture_bracketed(&self, x: [f64; 3], v: [f64; 3]) -> f64 {
         let (mut a, mut b) = (self.posture(-1.0), self.posture(1.0));
         let (mut fa, mut fb) = (self.normal_force(x, v, a), self.normal_force(x, v, b));
         if fa == 0.0 {
@@ -492,56 +492,45 @@ impl Web3dParams {
         if fb == 0.0 || fa.signum() == fb.signum() {
             return b;
         }
-        // Which end was kept by the last step: -1 for a, 1 for b, 0 for none.
+        // Which end the last secant step kept: -1 for a, 1 for b, 0 for none.
         let mut kept = 0;
-        for _ in 0..200 {
+        // The last secant step did not halve the bracket: halve it now.
+        let mut halve = false;
+        for _ in 0..400 {
             let width = (b - a).abs();
-            let secant = b - fb * (b - a) / (fb - fa);
             let mid = 0.5 * (a + b);
             if mid == a || mid == b {
                 break;
             }
             // The secant point unless it leaves the bracket (rounding) or sits on an end.
+            let secant = b - fb * (b - a) / (fb - fa);
             let inside = secant.is_finite() && (secant - a) * (secant - b) < 0.0;
-            let m = if inside { secant } else { mid };
+            let m = if inside && !halve { secant } else { mid };
             let fm = self.normal_force(x, v, m);
             if fm == 0.0 {
                 return m;
             }
-            if fm.signum() == fa.signum() {
-                a = m;
-                fa = fm;
-                if kept == 1 {
-                    fb *= 0.5;
-                }
-                kept = 1;
+            let keeps_b = fm.signum() == fa.signum();
+            if keeps_b {
+                (a, fa) = (m, fm);
             } else {
-                b = m;
-                fb = fm;
-                if kept == -1 {
+                (b, fb) = (m, fm);
+            }
+            if halve {
+                (halve, kept) = (false, 0);
+                continue;
+            }
+            // Illinois: an end kept twice in a row has its weight halved.
+            let side = if keeps_b { 1 } else { -1 };
+            if kept == side {
+                if keeps_b {
+                    fb *= 0.5;
+                } else {
                     fa *= 0.5;
                 }
-                kept = -1;
             }
-            if (b - a).abs() > 0.5 * width {
-                // A slow secant step: halve as bisection would, from the new bracket.
-                let mid = 0.5 * (a + b);
-                if mid == a || mid == b {
-                    break;
-                }
-                let fm = self.normal_force(x, v, mid);
-                if fm == 0.0 {
-                    return mid;
-                }
-                if fm.signum() == fa.signum() {
-                    a = mid;
-                    fa = fm;
-                } else {
-                    b = mid;
-                    fb = fm;
-                }
-                kept = 0;
-            }
+            kept = side;
+            halve = (b - a).abs() > 0.5 * width;
         }
         0.5 * (a + b)
     }

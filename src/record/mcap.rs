@@ -705,7 +705,7 @@ impl<W: Write + Seek> McapOut<W> {
         let engine_stream = run.engine.map(|_| streams.len() - 1);
         let mut error = run
             .engine
-            .map(|feed| ErrorTrack::new(feed.empty_trajectory().sample_dt, log_hz));
+            .map(|feed| ErrorTrack::new(feed.sample_dt(), log_hz));
         let error_channel = if error.is_some() {
             let schema = position_error_schema();
             Some(self.channel("/error", "webdyn.PositionError", &schema)?)

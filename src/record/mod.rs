@@ -480,14 +480,14 @@ impl<'a, S: Sample> FollowedRun<'a, S> {
     }
 
     /// The top of the strand colour scale, N: the largest strand tension over the
-    /// reference's logged samples ([`Track::whole`] at `log_hz`), at least
+    /// reference's samples logged at `log_hz` ([`logged_indices`]), at least
     /// `f64::MIN_POSITIVE`. The reference's alone, so the engine's drawing can be written
     /// while the engine still runs; the two runs' tensions agree to the validated
     /// tolerance (docs/validation.md).
     pub fn max_tension(&self, log_hz: f64) -> f64 {
-        let track = Track::whole(self.reference, log_hz);
+        let reference = self.reference;
         let mut max = f64::MIN_POSITIVE;
-        for &k in track.indices() {
+        for k in logged_indices(reference.samples.len(), reference.sample_dt, log_hz) {
             for strand in self.view.pose(&self.reference.samples[k]).strands {
                 if strand.tension.is_finite() {
                     max = max.max(strand.tension);
