@@ -14,6 +14,7 @@ pub mod member;
 pub mod mode;
 pub mod spectrum;
 pub mod stiffness;
+pub mod web;
 
 pub use family::{FamilyBasis, WaveFamily};
 pub use member::{EndStiffness, WaveFamilyMember};
@@ -165,6 +166,11 @@ pub enum NetworkError {
         distance: f64,
         tolerance: f64,
     },
+    /// A web with a rigid spider asked as a string network ([`StringNetwork::from_web`]).
+    #[error(
+        "a rigid spider on legs is not part of a string network (a body with rotational inertia on rigid legs): the exact reference takes the web alone or a point-mass spider"
+    )]
+    RigidSpider,
     /// A mode shape asked at a frequency where a string resonates with its ends held.
     #[error(
         "string {string} resonates with its ends held at {omega} rad/s: the exact mode lives inside strings and their end values do not determine it"
