@@ -17,6 +17,7 @@ pub mod file;
 pub mod run;
 pub mod strands;
 
+pub mod network;
 pub mod shake;
 pub mod vibrate;
 pub mod web3d;
