@@ -195,6 +195,10 @@ fn scenes_of(command: &str) -> Vec<String> {
     let mut texts = Vec::new();
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        // Scene files only: scenes/network/ holds web files (CSV), not scenes.
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
         let text = std::fs::read_to_string(&path).unwrap();
         if text.contains(&format!("motion = \"{command}\"")) {
             texts.push(text);

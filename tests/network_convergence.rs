@@ -15,7 +15,9 @@ mod nlevp_webs;
 
 use nalgebra::{DMatrix, Vector3};
 use std::f64::consts::PI;
-use webdyn::model::network::exact::{StringNetwork, WaveFamily, natural_frequencies_hz};
+use webdyn::model::network::exact::{
+    NetworkError, StringNetwork, WaveFamily, natural_frequencies_hz,
+};
 use webdyn::model::network::modes::{EigenMethod, ModeOptions};
 use webdyn::model::network::{
     BeadModel, Discretization, Hub, Node, OrbWeb, Silk, SilkLaw, Spider, StaticsOptions,
@@ -428,4 +430,46 @@ fn bead_modes_converge_to_the_exact_string_network_at_second_order() {
             segments[last]
         );
     }
+}
+
+#[test]
+fn from_web_adds_a_point_mass_and_refuses_what_is_not_a_string_network() {
+    let generated = OrbWeb {
+        radials: 6,
+        rings: 2,
+        hub: Hub::Ring { radius: 0.01 },
+        ..OrbWeb::default()
+    }
+    .generate()
+    .unwrap();
+    let web = &generated.web;
+    let hub = generated.hub[0];
+    let spider = Spider::PointMass {
+        node: hub,
+        mass: 2e-4,
+    };
+    let net = StringNetwork::from_web(web, Some(&spider)).unwrap();
+    assert_eq!(net.nodes[hub].mass, web.nodes[hub].mass + 2e-4);
+    // Eq. (2)'s thread: T = EA₀(L − ℓ₀)/ℓ₀, EA = EA₀ L/ℓ₀, μ = m/L.
+    let (t, s) = (&web.threads[4], &net.strings[4]);
+    let length = web.length(4);
+    assert_eq!(s.length, length);
+    assert!((s.tension - t.ea * (length - t.natural_length) / t.natural_length).abs() < 1e-15);
+    assert!((s.axial_stiffness - t.ea * length / t.natural_length).abs() < 1e-15);
+    assert_eq!(s.mass_per_length, t.mass / length);
+    let body = OrbWeb::rigid_spider(&generated, 0.3, 2e-4, None).unwrap();
+    assert_eq!(
+        StringNetwork::from_web(web, Some(&Spider::Rigid(body))),
+        Err(NetworkError::RigidSpider)
+    );
+    let mut slack = web.clone();
+    slack.threads[3].natural_length = 2.0 * slack.length(3);
+    assert!(matches!(
+        StringNetwork::from_web(&slack, None),
+        Err(NetworkError::StringParameter {
+            string: 3,
+            quantity: "tension",
+            ..
+        })
+    ));
 }

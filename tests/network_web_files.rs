@@ -434,3 +434,24 @@ fn nlevp_webs_deinopis_web_read_from_the_files_reproduces_its_table() {
     println!("Deinopis through the web files: {worst:e} (table to 8 decimals, bound 6e-9)");
     assert!(worst < 6e-9, "{worst:e}");
 }
+
+#[test]
+fn the_shipped_example_web_is_the_generated_orb_web() {
+    // scenes/network/orb-8x4-*.csv (README there): OrbWeb { 8 radials, 4 rings, defaults }.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/network");
+    let read = read_web(
+        &dir.join("orb-8x4-nodes.csv"),
+        &dir.join("orb-8x4-threads.csv"),
+    )
+    .unwrap()
+    .web;
+    let generated = OrbWeb {
+        radials: 8,
+        rings: 4,
+        ..OrbWeb::default()
+    }
+    .generate()
+    .unwrap()
+    .web;
+    assert_eq!(read, generated);
+}
