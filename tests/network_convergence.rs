@@ -368,7 +368,7 @@ impl Study {
 
     fn print(&self, name: &str) {
         println!("\n{name}: relative error (f_bead − f_exact)/f_exact, observed order");
-        let mut header = format!("| mode | exact (Hz) |");
+        let mut header = "| mode | exact (Hz) |".to_string();
         for n in &self.segments {
             header += &format!(" n = {n} |");
         }

@@ -48,15 +48,15 @@ fn files(nodes: &str, threads: &str) -> Files {
     }
 }
 
-fn read(nodes: &str, threads: &str) -> Result<WebFiles, (WebFileError, Files)> {
+fn read(nodes: &str, threads: &str) -> Result<WebFiles, Box<(WebFileError, Files)>> {
     let f = files(nodes, threads);
-    read_web(&f.nodes, &f.threads).map_err(|e| (e, f))
+    read_web(&f.nodes, &f.threads).map_err(|e| Box::new((e, f)))
 }
 
 /// Read, expect a refusal in `which` file ("nodes" or "threads") at `line`, and return its
 /// problem (the message is printed: what a user sees).
 fn refused(nodes: &str, threads: &str, which: &str, line: Option<u64>) -> WebFileProblem {
-    let (e, f) = read(nodes, threads).err().expect("refused");
+    let (e, f) = *read(nodes, threads).expect_err("refused");
     let expected: &Path = if which == "nodes" {
         &f.nodes
     } else {
@@ -73,7 +73,7 @@ fn refused(nodes: &str, threads: &str, which: &str, line: Option<u64>) -> WebFil
     if let Some(l) = line {
         assert!(message.contains(&format!(": line {l}: ")), "{message}");
     }
-    e.problem
+    *e.problem
 }
 
 /// `text` with line `line` (1-based) replaced.
@@ -317,11 +317,11 @@ fn malformed_files_are_refused() {
     let f = files(NODES, THREADS);
     std::fs::write(&f.nodes, b"id,x,y,z,fixed,mass_kg\nh\xff,0,0,0,0,0\n").unwrap();
     let e = read_web(&f.nodes, &f.threads).unwrap_err();
-    assert!(matches!(e.problem, WebFileProblem::Read(_)), "{e}");
+    assert!(matches!(*e.problem, WebFileProblem::Read(_)), "{e}");
     // A file that is not there.
     let e = read_web(Path::new("/nonexistent/nodes.csv"), &f.threads).unwrap_err();
     assert!(
-        matches!(e.problem, WebFileProblem::Read(_)) && e.line.is_none(),
+        matches!(*e.problem, WebFileProblem::Read(_)) && e.line.is_none(),
         "{e}"
     );
 }
@@ -329,7 +329,7 @@ fn malformed_files_are_refused() {
 #[test]
 fn refusals_become_scene_errors_naming_file_and_line() {
     let nodes = with_line(NODES, 2, "hub,0,0,0,0,-1");
-    let (e, f) = read(&nodes, THREADS).err().unwrap();
+    let (e, f) = *read(&nodes, THREADS).unwrap_err();
     let scene: SceneError = e.clone().into();
     assert_eq!(scene.origin, f.nodes.display().to_string());
     assert_eq!(scene.key, "line 2");

@@ -187,8 +187,8 @@ pub struct WebFileError {
     pub file: PathBuf,
     /// The line the problem is on, if it is on one.
     pub line: Option<u64>,
-    /// What is wrong.
-    pub problem: WebFileProblem,
+    /// What is wrong (boxed: it keeps the error small, clippy's `result_large_err`).
+    pub problem: Box<WebFileProblem>,
 }
 
 impl fmt::Display for WebFileError {
@@ -242,7 +242,7 @@ impl WebFiles {
         WebFileError {
             file: file.clone(),
             line,
-            problem: WebFileProblem::Web(error),
+            problem: Box::new(WebFileProblem::Web(error)),
         }
     }
 }
@@ -304,7 +304,7 @@ pub fn read_web_from(
     let at = |file: &Path, line: Option<u64>, problem| WebFileError {
         file: file.to_path_buf(),
         line,
-        problem,
+        problem: Box::new(problem),
     };
     let mut web = Web::default();
     let mut node_lines = Vec::new();
@@ -491,7 +491,7 @@ fn read_bytes(path: &Path) -> Result<Vec<u8>, WebFileError> {
     let error = |message: String| WebFileError {
         file: path.to_path_buf(),
         line: None,
-        problem: WebFileProblem::Read(message),
+        problem: Box::new(WebFileProblem::Read(message)),
     };
     let mut bytes = Vec::new();
     std::fs::File::open(path)
@@ -515,7 +515,7 @@ fn rows<'a, R: serde::de::DeserializeOwned>(
     let at = move |line: Option<u64>, problem| WebFileError {
         file: file.to_path_buf(),
         line,
-        problem,
+        problem: Box::new(problem),
     };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
