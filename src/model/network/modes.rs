@@ -20,11 +20,12 @@
 //! **Dense** (small webs): a dense Cholesky of K − σM, B formed in full and decomposed by
 //! faer's self-adjoint eigen. Cost O(n³), memory O(n²).
 //!
-//! **Shift-invert Lanczos** (large webs): faer's Krylov–Schur method (thick-restart Lanczos
-//! with full reorthogonalization) on B applied through a sparse Cholesky of K − σM made once
-//! ([`super::sparse`], AMD ordering). Cost: one factorization (for a planar web's graph,
-//! fill ≈ n log n) plus two triangular solves per Lanczos step; memory linear in n for the
-//! factor's fill and the max(64, 2k) Lanczos vectors.
+//! **Shift-invert block Krylov** (large webs): a block Krylov method of our own (see
+//! `block_krylov` below for why not faer's Krylov–Schur, which was erratic on the orb webs)
+//! on B applied through a sparse Cholesky of K − σM made once ([`super::sparse`], AMD
+//! ordering). Cost: one factorization (for a planar web's graph, fill ≈ n log n) plus two
+//! triangular solves per block vector; memory linear in n for the factor's fill and the
+//! Krylov vectors.
 //!
 //! **In-plane share** of a mode (web plane with unit normal n): the part of its kinetic energy
 //! in motion within the plane — a bead's velocity projected on the plane; the body's
@@ -45,11 +46,11 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EigenMethod {
     /// Dense up to [`DENSE_LIMIT`] coordinates (or when more than a third of them are asked
-    /// for), shift-invert Lanczos above.
+    /// for), shift-invert block Krylov above.
     Auto,
     /// Dense eigendecomposition.
     Dense,
-    /// Shift-invert Krylov–Schur on a sparse Cholesky.
+    /// Shift-invert block Krylov on a sparse Cholesky.
     ShiftInvert,
 }
 
