@@ -118,16 +118,16 @@ fn median(dir: &Path, id: &str) -> f64 {
 struct Pair {
     name: String,
     labels: (&'static str, &'static str),
-    bare: Box<dyn FnMut()>,
-    whole: Box<dyn FnMut()>,
+    bare: Box<dyn FnMut() + Send>,
+    whole: Box<dyn FnMut() + Send>,
 }
 
 impl Pair {
     fn new(
         name: &str,
         labels: (&'static str, &'static str),
-        bare: impl FnMut() + 'static,
-        whole: impl FnMut() + 'static,
+        bare: impl FnMut() + Send + 'static,
+        whole: impl FnMut() + Send + 'static,
     ) -> Self {
         Self {
             name: name.into(),
@@ -178,12 +178,6 @@ fn main() {
     let criterion_dir = std::env::var_os("CARGO_TARGET_DIR")
         .map_or_else(|| PathBuf::from("target"), PathBuf::from)
         .join("criterion-on-demand");
-    let mut c = Criterion::default()
-        .output_directory(&criterion_dir)
-        .sample_size(30)
-        .warm_up_time(Duration::from_millis(500))
-        .measurement_time(Duration::from_secs(2))
-        .without_plots();
     let none = Overrides::default();
     let mut pairs: Vec<Pair> = Vec::new();
     let integrate_solve = ("integrate", "solve");
@@ -263,24 +257,39 @@ fn main() {
         },
     ));
 
-    for pair in &mut pairs {
-        let (bare, whole) = pair.ids();
-        c.bench_function(&bare, |b| b.iter(&mut pair.bare));
-        c.bench_function(&whole, |b| b.iter(&mut pair.whole));
-    }
+    // Everything runs on a worker of a one-thread pool, as a sweep's points do: there the
+    // pipeline's `rayon::join` of the two solvers stays on the worker, where from the main
+    // thread it would hand the run to another thread and back.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a thread pool");
+    let alternating: Vec<f64> = pool.install(|| {
+        let mut c = Criterion::default()
+            .output_directory(&criterion_dir)
+            .sample_size(30)
+            .warm_up_time(Duration::from_millis(500))
+            .measurement_time(Duration::from_secs(2))
+            .without_plots();
+        for pair in &mut pairs {
+            let (bare, whole) = pair.ids();
+            c.bench_function(&bare, |b| b.iter(&mut pair.bare));
+            c.bench_function(&whole, |b| b.iter(&mut pair.whole));
+        }
+        pairs.iter_mut().map(|p| p.alternating(40)).collect()
+    });
     // The machine is shared: criterion's medians of the two parts are seconds apart and the
     // load changes between them, so the ratio is also taken from 40 rounds that alternate,
     // bare then whole: the ratio of the best times.
     println!(
         "\n| run | bare part (criterion median) | whole | whole / bare | best whole / best bare, alternating |\n| --- | --- | --- | --- | --- |"
     );
-    for pair in &mut pairs {
+    for (pair, alternating) in pairs.iter().zip(alternating) {
         let (bare_id, whole_id) = pair.ids();
         let (b, w) = (
             median(&criterion_dir, &bare_id),
             median(&criterion_dir, &whole_id),
         );
-        let alternating = pair.alternating(40);
         // web3d's bare part is the run less its per-sample work.
         let (bare_label, b, alternating) = if pair.labels.0 == "per-sample" {
             (

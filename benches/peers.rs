@@ -516,7 +516,7 @@ fn main() {
         let reference: Vec<Vec<f64>> = reference
             .samples
             .iter()
-            .map(|s| s.position.to_vec())
+            .map(|s| s.position().to_vec())
             .collect();
         let points = work_precision(
             &mut wp,

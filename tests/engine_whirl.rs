@@ -116,7 +116,7 @@ fn web_sensor_reports_each_passage_above_the_web_plane() {
     let mut passages = Vec::new();
     let mut start = None;
     for s in &ode.samples {
-        match (s.position[2] > 0.0, start) {
+        match (s.position()[2] > 0.0, start) {
             (true, None) => start = Some(s.t),
             (false, Some(t0)) => {
                 passages.push((t0, s.t));

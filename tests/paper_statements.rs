@@ -167,12 +167,12 @@ fn spherical_pendulum_conserves_angular_momentum_not_l2_theta_dot_sin2_theta() {
     let momentum: Vec<f64> = run
         .samples
         .iter()
-        .map(|s| l2 * s.theta.sin().powi(2) * (p.omega + s.zeta_dot))
+        .map(|s| l2 * s.theta().sin().powi(2) * (p.omega + s.zeta_dot()))
         .collect();
     let printed: Vec<f64> = run
         .samples
         .iter()
-        .map(|s| l2 * s.theta_dot * s.theta.sin().powi(2))
+        .map(|s| l2 * s.theta_dot() * s.theta().sin().powi(2))
         .collect();
     let h = momentum[0];
     assert!(analysis::drift(&momentum) / h < 1e-8);
@@ -294,13 +294,13 @@ fn hanging_pendulum_is_stable_so_the_lagrangian_is_t_minus_mgz() {
         zeta_dot: 0.0,
     };
     let run = whirl::solve(&p, &s, 5.0, &tight(), Formulation::Cartesian);
-    let x: Vec<f64> = run.samples.iter().map(|s| s.position[0]).collect();
+    let x: Vec<f64> = run.samples.iter().map(|s| s.position()[0]).collect();
     let vx: Vec<f64> = run
         .samples
         .windows(2)
-        .map(|w| (w[1].position[0] - w[0].position[0]) / (w[1].t - w[0].t))
+        .map(|w| (w[1].position()[0] - w[0].position()[0]) / (w[1].t - w[0].t))
         .collect();
-    let highest = run.samples.iter().map(|s| s.theta).fold(0.0, f64::max);
+    let highest = run.samples.iter().map(|s| s.theta()).fold(0.0, f64::max);
     assert!(highest < 0.01 + 1e-9, "θ grew to {highest}");
     let f = analysis::frequency(&analysis::turning_points(
         &run.times()[..vx.len()],

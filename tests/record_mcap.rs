@@ -13,7 +13,7 @@ use foxglove::messages::{FrameTransform, SceneUpdate};
 use prost::Message as _;
 use std::collections::BTreeMap;
 use webdyn::record::{self, RecordedRun, logged_indices, mcap as mcap_rec};
-use webdyn::trajectory::{RunEnd, Sample, Solver, Trajectory, WhirlSample};
+use webdyn::trajectory::{RunEnd, Solver, Trajectory, WhirlColumns, WhirlSample};
 
 fn read_summary(bytes: &[u8]) -> mcap::Summary {
     mcap::Summary::read(bytes)
@@ -219,11 +219,11 @@ fn whirl_mcap_has_foxglove_schemas_counts_and_time_range_of_the_run() {
     let k = middle["step"].as_u64().unwrap() as usize;
     let sample = &trajectory.samples[k];
     assert_eq!(*log_time, nanos(sample.t));
-    assert_eq!(middle["state"]["theta"].as_f64().unwrap(), sample.theta);
-    assert_eq!(middle["state"]["x"].as_f64().unwrap(), sample.position[0]);
+    assert_eq!(middle["state"]["theta"].as_f64().unwrap(), sample.theta());
+    assert_eq!(middle["state"]["x"].as_f64().unwrap(), sample.position()[0]);
     let jacobi = scene
         .params
-        .jacobi(sample.theta, sample.theta_dot, sample.zeta, sample.zeta_dot);
+        .jacobi(sample.theta(), sample.theta_dot(), sample.zeta(), sample.zeta_dot());
     assert_eq!(middle["jacobi"].as_f64().unwrap(), jacobi);
 
     // The body's transform is the sample's position.
@@ -232,7 +232,7 @@ fn whirl_mcap_has_foxglove_schemas_counts_and_time_range_of_the_run() {
     let transform = FrameTransform::decode(transform.as_slice()).unwrap();
     assert_eq!(transform.parent_frame_id, "world");
     assert_eq!(transform.child_frame_id, "ode_body");
-    assert_eq!(transform.translation.unwrap().z, sample.position[2]);
+    assert_eq!(transform.translation.unwrap().z, sample.position()[2]);
 
     let metadata_names: Vec<&str> = summary
         .metadata_indexes
@@ -383,7 +383,12 @@ fn a_non_finite_value_is_left_out_of_its_state_message() {
     let scene = whirl_scene(1.0);
     let mut trajectory = whirl_run(&scene, scene.run.rtol);
     let last = trajectory.samples.len() - 1;
-    trajectory.samples[last].theta_dot = f64::NAN;
+    let sample = &trajectory.samples[last];
+    let columns = WhirlColumns {
+        theta_dot: f64::NAN,
+        ..*sample.columns()
+    };
+    trajectory.samples[last] = WhirlSample::new(sample.t, columns);
     trajectory.end = RunEnd::Failed {
         t: trajectory.samples[last].t,
         reason: "the state became non-finite".into(),
@@ -401,7 +406,7 @@ fn a_non_finite_value_is_left_out_of_its_state_message() {
     );
     assert_eq!(
         final_state["state"]["theta"].as_f64().unwrap(),
-        trajectory.samples[last].theta
+        trajectory.samples[last].theta()
     );
     let (_, earlier) = &states[states.len() - 2];
     assert!(earlier["state"]["theta_dot"].is_number());

@@ -108,7 +108,7 @@ fn whirl_rrd_holds_the_scene_plots_and_the_trajectory_values() {
     for ((time, value), &k) in theta.iter().zip(&logged) {
         let sample = &trajectory.samples[k];
         assert_eq!(*time as u64, nanos(sample.t));
-        assert_eq!(*value, sample.theta);
+        assert_eq!(*value, sample.theta());
     }
     let body_frames = chunks
         .iter()

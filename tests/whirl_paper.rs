@@ -42,7 +42,7 @@ fn theta_plus_is_a_stable_co_rotating_equilibrium_for_figure_4s_omegas() {
         let worst = run
             .samples
             .iter()
-            .map(|s| (s.theta - theta).abs().max(s.zeta.abs()))
+            .map(|s| (s.theta() - theta).abs().max(s.zeta().abs()))
             .fold(0.0, f64::max);
         assert!(
             worst < 1e-6,
@@ -131,7 +131,7 @@ fn jacobi_integral_is_conserved() {
         let jacobi: Vec<f64> = run
             .samples
             .iter()
-            .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
+            .map(|s| p.jacobi(s.theta(), s.theta_dot(), s.zeta(), s.zeta_dot()))
             .collect();
         let drift = analysis::drift(&jacobi) / jacobi[0].abs();
         // Measured 5.5e-12 at ω = 12 (docs/validation.md).
@@ -150,7 +150,7 @@ fn figure_4a_oscillates_close_to_theta_plus_and_4b_varies_more() {
             &tight(),
             Formulation::Cartesian,
         );
-        let z: Vec<f64> = run.samples.iter().map(|s| s.position[2]).collect();
+        let z: Vec<f64> = run.samples.iter().map(|s| s.position()[2]).collect();
         let (lo, hi) = z
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
@@ -177,7 +177,7 @@ fn figure_4c_as_printed_stays_below_the_web_plane() {
         let z_max = run
             .samples
             .iter()
-            .map(|s| s.position[2])
+            .map(|s| s.position()[2])
             .fold(f64::NEG_INFINITY, f64::max);
         assert!(z_max < 0.0, "{formulation:?}: z reaches {z_max}");
     }
@@ -293,7 +293,7 @@ fn figure_4c_cannot_reach_the_web_plane_by_the_jacobi_bound() {
     let reached = run
         .samples
         .iter()
-        .map(|s| s.theta)
+        .map(|s| s.theta())
         .fold(f64::NEG_INFINITY, f64::max);
     assert!(
         reached <= theta_max,
@@ -325,7 +325,7 @@ fn starts_the_jacobi_bound_excludes_never_reach_the_web_plane() {
                     let reached = run
                         .samples
                         .iter()
-                        .map(|s| s.theta)
+                        .map(|s| s.theta())
                         .fold(f64::NEG_INFINITY, f64::max);
                     // Every run respects its height bound (to the solver's accuracy).
                     assert!(
@@ -335,7 +335,7 @@ fn starts_the_jacobi_bound_excludes_never_reach_the_web_plane() {
                     let z_max = run
                         .samples
                         .iter()
-                        .map(|s| s.position[2])
+                        .map(|s| s.position()[2])
                         .fold(f64::NEG_INFINITY, f64::max);
                     if p.may_reach_web(&s) {
                         allowed += 1;
@@ -391,7 +391,7 @@ fn the_jacobi_bound_is_sharp() {
                 let z_max = run
                     .samples
                     .iter()
-                    .map(|s| s.position[2])
+                    .map(|s| s.position()[2])
                     .fold(f64::NEG_INFINITY, f64::max);
                 if side > 0.0 {
                     assert!(z_max > 0.0, "ω = {omega}, +{margin}: z only {z_max}");

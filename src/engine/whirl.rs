@@ -18,7 +18,7 @@ use super::{EngineSettings, Vector, array, from_na, na, vector};
 use crate::feed::SampleFeed;
 use crate::model::whirl::{WhirlInitial, WhirlParams, angles_from_relative, relative_velocity};
 use crate::outcome::{Contact, Event, Outcome};
-use crate::trajectory::{RunEnd, WhirlSample};
+use crate::trajectory::{RunEnd, WhirlColumns, WhirlSample};
 use rapier3d_f64::math::{Pose, Rotation};
 use rapier3d_f64::parry::mass_properties::MassProperties;
 use rapier3d_f64::parry::query;
@@ -271,16 +271,18 @@ impl EngineScene for WhirlWorld<'_> {
         let r = c - p;
         let vr = v - Vector::new(pv[0], pv[1], 0.0);
         let (theta, theta_dot, zeta, zeta_dot) =
-            angles_from_relative(self.params, t, na(r), na(vr));
-        WhirlSample {
+            angles_from_relative(self.params.omega, t, na(r), na(vr));
+        WhirlSample::new(
             t,
-            position: array(c),
-            theta,
-            theta_dot,
-            zeta,
-            zeta_dot,
-            pivot: [p.x, p.y],
-        }
+            WhirlColumns {
+                position: array(c),
+                theta,
+                theta_dot,
+                zeta,
+                zeta_dot,
+                pivot: [p.x, p.y],
+            },
+        )
     }
     fn finish(&mut self, _end: &RunEnd) -> Finish {
         Finish {

@@ -8,7 +8,7 @@
 
 use crate::ode::{self, EventAction, Events, OdeSettings, State};
 use crate::outcome::{Contact, Event, Outcome, SolverStats};
-use crate::trajectory::{Solver, Trajectory, WhirlSample};
+use crate::trajectory::{Solver, Trajectory, WhirlColumns, WhirlSample, WhirlState};
 use nalgebra::{Matrix4, Vector3};
 use std::f64::consts::PI;
 
@@ -48,8 +48,7 @@ impl WhirlParams {
 
     /// Pivot position P = (b cos ωt, b sin ωt, 0), m.
     pub fn pivot(&self, t: f64) -> [f64; 2] {
-        let psi = self.omega * t;
-        [self.pivot_radius * psi.cos(), self.pivot_radius * psi.sin()]
+        pivot_on_circle(self.pivot_radius, self.omega, t)
     }
 
     /// Pivot velocity Ṗ = (−bω sin ωt, bω cos ωt, 0), m/s.
@@ -275,9 +274,16 @@ pub enum Formulation {
     Cartesian,
 }
 
-/// Angles and their rates from the relative position r = C − P and velocity ṙ at time t.
+/// Pivot position (b cos ωt, b sin ωt), m, on the circle of radius b, m, at ω, rad/s (eq. 30).
+pub fn pivot_on_circle(radius: f64, omega: f64, t: f64) -> [f64; 2] {
+    let psi = omega * t;
+    [radius * psi.cos(), radius * psi.sin()]
+}
+
+/// Angles and their rates (θ, θ̇, ζ, ζ̇), rad and rad/s, from the relative position
+/// r = C − P and velocity ṙ at time t, the pivot turning at ω, rad/s (eq. 30 inverted).
 pub fn angles_from_relative(
-    params: &WhirlParams,
+    omega: f64,
     t: f64,
     r: Vector3<f64>,
     v: Vector3<f64>,
@@ -285,7 +291,7 @@ pub fn angles_from_relative(
     let horizontal = r.x.hypot(r.y);
     let theta = horizontal.atan2(-r.z);
     let azimuth = r.y.atan2(r.x);
-    let zeta = wrap_angle(azimuth - params.omega * t);
+    let zeta = wrap_angle(azimuth - omega * t);
     // θ̇ and the azimuth rate from the velocity's components along e_θ and e_φ. The sines
     // and cosines of θ and the azimuth are read off r rather than recomputed (per sample
     // this conversion cost more than the integration: docs/benchmarks.md).
@@ -303,7 +309,40 @@ pub fn angles_from_relative(
     } else {
         0.0
     };
-    (theta, theta_dot, zeta, azimuth_dot - params.omega)
+    (theta, theta_dot, zeta, azimuth_dot - omega)
+}
+
+/// The sample of the Cartesian formulation's state y = (r, ṙ) at time t: it keeps the
+/// state, and [`cartesian_columns`] gives its pivot, position and angles when asked.
+pub fn cartesian_sample(params: &WhirlParams, t: f64, y: &State<6>) -> WhirlSample {
+    WhirlSample::from_state(
+        t,
+        WhirlState {
+            relative: [y[0], y[1], y[2]],
+            relative_velocity: [y[3], y[4], y[5]],
+            omega: params.omega,
+            pivot_radius: params.pivot_radius,
+            columns: cartesian_columns,
+        },
+    )
+}
+
+/// A Cartesian state's columns at time t: the pivot P(t) on its circle, the body at
+/// C = P + r (eq. 30), the angles from r and ṙ ([`angles_from_relative`]).
+pub fn cartesian_columns(t: f64, state: &WhirlState) -> WhirlColumns {
+    let [x, y, z] = state.relative;
+    let r = Vector3::new(x, y, z);
+    let v = Vector3::from(state.relative_velocity);
+    let (theta, theta_dot, zeta, zeta_dot) = angles_from_relative(state.omega, t, r, v);
+    let pivot = pivot_on_circle(state.pivot_radius, state.omega, t);
+    WhirlColumns {
+        position: [pivot[0] + x, pivot[1] + y, z],
+        theta,
+        theta_dot,
+        zeta,
+        zeta_dot,
+        pivot,
+    }
 }
 
 /// Wrap an angle to (−π, π], rad.
@@ -370,7 +409,7 @@ fn contacts(crossings: &[(f64, bool)], samples: &[WhirlSample]) -> Vec<Contact> 
                 .iter()
                 .rev()
                 .find(|s| s.t <= t)
-                .map_or([0.0; 3], |s| s.position);
+                .map_or([0.0; 3], |s| s.position());
             contacts.push(Contact {
                 start: t,
                 position: [at[0], at[1], 0.0],
@@ -386,7 +425,7 @@ fn contacts(crossings: &[(f64, bool)], samples: &[WhirlSample]) -> Vec<Contact> 
         c.max_height = samples
             .iter()
             .filter(|s| s.t >= c.start && s.t <= end)
-            .map(|s| s.position[2])
+            .map(WhirlSample::z)
             .fold(0.0, f64::max);
     }
     contacts
@@ -436,14 +475,18 @@ pub fn solve_outcome(
                 .t
                 .iter()
                 .zip(&run.y)
-                .map(|(&t, y)| WhirlSample {
-                    t,
-                    position: p.position(t, y[0], y[2]),
-                    theta: y[0],
-                    theta_dot: y[1],
-                    zeta: wrap_angle(y[2]),
-                    zeta_dot: y[3],
-                    pivot: p.pivot(t),
+                .map(|(&t, y)| {
+                    WhirlSample::new(
+                        t,
+                        WhirlColumns {
+                            position: p.position(t, y[0], y[2]),
+                            theta: y[0],
+                            theta_dot: y[1],
+                            zeta: wrap_angle(y[2]),
+                            zeta_dot: y[3],
+                            pivot: p.pivot(t),
+                        },
+                    )
                 })
                 .collect();
             (samples, run.end.run_end())
@@ -463,25 +506,12 @@ pub fn solve_outcome(
                 &mut plane,
             );
             (stats.steps, stats.rhs_evaluations) = (run.steps, Some(run.rhs_evaluations));
+            // The state as the integrator produced it: the angles and the pivot on demand.
             let samples: Vec<WhirlSample> = run
                 .t
                 .iter()
                 .zip(&run.y)
-                .map(|(&t, y)| {
-                    let r = Vector3::new(y[0], y[1], y[2]);
-                    let v = Vector3::new(y[3], y[4], y[5]);
-                    let (theta, theta_dot, zeta, zeta_dot) = angles_from_relative(&p, t, r, v);
-                    let pivot = p.pivot(t);
-                    WhirlSample {
-                        t,
-                        position: [pivot[0] + r.x, pivot[1] + r.y, r.z],
-                        theta,
-                        theta_dot,
-                        zeta,
-                        zeta_dot,
-                        pivot,
-                    }
-                })
+                .map(|(&t, y)| cartesian_sample(&p, t, y))
                 .collect();
             (samples, run.end.run_end())
         }

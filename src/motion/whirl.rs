@@ -97,7 +97,8 @@ impl Motion for WhirlScene {
                 .reduce(if max { f64::max } else { f64::min })
         };
         match name {
-            "z_max_m" => Measure::number(fold(|s| s.position[2], true)),
+            // The height alone: an ODE sample answers it from its state, with no angles.
+            "z_max_m" => Measure::number(samples.iter().map(WhirlSample::z).reduce(f64::max)),
             "touches_web" => primary.map_or(Measure::Missing, |o| {
                 Measure::Flag(!o.contacts().is_empty())
             }),
@@ -105,8 +106,8 @@ impl Motion for WhirlScene {
                 Measure::number(primary.and_then(|o| o.contacts().first().map(|c| c.start)))
             }
             "contacts" => primary.map_or(Measure::Missing, |o| Measure::Count(o.contacts().len())),
-            "theta_min_rad" => Measure::number(fold(|s| s.theta, false)),
-            "theta_max_rad" => Measure::number(fold(|s| s.theta, true)),
+            "theta_min_rad" => Measure::number(fold(WhirlSample::theta, false)),
+            "theta_max_rad" => Measure::number(fold(WhirlSample::theta, true)),
             "jacobi0_j_per_kg" => Measure::Number(jacobi),
             "jacobi_web_plane_j_per_kg" => Measure::Number(p.web_plane_jacobi()),
             "excluded_by_jacobi" => Measure::Flag(!p.may_reach_web(&self.initial)),
@@ -199,14 +200,14 @@ impl Motion for WhirlScene {
         let (lo, hi) = samples
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
-                (a.min(s.theta), b.max(s.theta))
+                (a.min(s.theta()), b.max(s.theta()))
             });
         let _ = writeln!(out, "  θ range:      [{lo:.4}, {hi:.4}] rad");
         let z_max = samples
             .iter()
-            .map(|s| s.position[2])
+            .map(WhirlSample::z)
             .fold(f64::NEG_INFINITY, f64::max);
-        let above: Vec<&WhirlSample> = samples.iter().filter(|s| s.position[2] > 0.0).collect();
+        let above: Vec<&WhirlSample> = samples.iter().filter(|s| s.z() > 0.0).collect();
         let _ = writeln!(
             out,
             "  highest z:    {:.5} m ({})",
@@ -223,7 +224,7 @@ impl Motion for WhirlScene {
         );
         let start = samples
             .first()
-            .map_or(0.0, |s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot));
+            .map_or(0.0, |s| jacobi(p, s));
         let _ = writeln!(
             out,
             "  Jacobi integral drift: {:.2e} J/kg (of {start:.4e})",
@@ -266,8 +267,8 @@ impl Motion for WhirlScene {
     /// Frequency of θ between its maxima, Hz.
     fn frequency(&self, trajectory: &Trajectory<WhirlSample>) -> Option<f64> {
         let t = trajectory.times();
-        let theta: Vec<f64> = trajectory.samples.iter().map(|s| s.theta).collect();
-        let rate: Vec<f64> = trajectory.samples.iter().map(|s| s.theta_dot).collect();
+        let theta: Vec<f64> = trajectory.samples.iter().map(WhirlSample::theta).collect();
+        let rate: Vec<f64> = trajectory.samples.iter().map(WhirlSample::theta_dot).collect();
         analysis::frequency(&analysis::turning_points(&t, &theta, &rate))
     }
 
@@ -277,10 +278,16 @@ impl Motion for WhirlScene {
         let values: Vec<f64> = trajectory
             .samples
             .iter()
-            .map(|s| p.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot))
+            .map(|s| jacobi(p, s))
             .collect();
         analysis::drift(&values)
     }
+}
+
+/// The Jacobi integral of a sample, J/kg ([`whirl::WhirlParams::jacobi`]).
+fn jacobi(p: &whirl::WhirlParams, s: &WhirlSample) -> f64 {
+    let c = s.columns();
+    p.jacobi(c.theta, c.theta_dot, c.zeta, c.zeta_dot)
 }
 
 fn stability(growth_rate: f64) -> &'static str {
@@ -330,10 +337,11 @@ impl View<WhirlSample> for WhirlScene {
     }
     /// Eq. (30): the leg from the pivot (b cos ωt, b sin ωt, 0) to the body.
     fn pose(&self, s: &WhirlSample) -> Pose {
-        let pivot = [s.pivot[0], s.pivot[1], 0.0];
+        let c = s.columns();
+        let pivot = [c.pivot[0], c.pivot[1], 0.0];
         Pose {
-            body: s.position,
-            legs: vec![[s.position, pivot]],
+            body: c.position,
+            legs: vec![[c.position, pivot]],
             strands: Vec::new(),
             pivot: Some(pivot),
         }
@@ -346,10 +354,49 @@ impl View<WhirlSample> for WhirlScene {
         ]
     }
     fn series(&self, s: &WhirlSample) -> Vec<f64> {
-        vec![
-            s.theta_dot,
-            s.zeta_dot,
-            self.params.jacobi(s.theta, s.theta_dot, s.zeta, s.zeta_dot),
-        ]
+        vec![s.theta_dot(), s.zeta_dot(), jacobi(&self.params, s)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Figure 4b's default run through the ODE, 2 s.
+    fn runs() -> (WhirlScene, Runs<WhirlSample>) {
+        let mut overrides = Overrides::default();
+        overrides.number("run.t_end", "--t-end", Some(2.0));
+        let scene = WhirlScene::load(None, &overrides).unwrap();
+        let ode = scene.solve_ode(&scene.ode_settings());
+        let runs = Runs {
+            ode: Some(ode),
+            engine: None,
+        };
+        (scene, runs)
+    }
+
+    #[test]
+    fn the_height_measure_leaves_the_angles_uncomputed_and_the_angle_measure_computes_them() {
+        let (scene, runs) = runs();
+        let samples = &runs.ode.as_ref().unwrap().trajectory.samples;
+        let Measure::Number(z_max) = scene.measure("z_max_m", &runs) else {
+            panic!("z_max_m is a number")
+        };
+        assert!(samples.iter().all(|s| !s.columns_computed()));
+        let Measure::Number(theta_max) = scene.measure("theta_max_rad", &runs) else {
+            panic!("theta_max_rad is a number")
+        };
+        assert!(samples.iter().all(WhirlSample::columns_computed));
+        // The height read from the state is the position's z.
+        let from_positions = samples.iter().map(|s| s.position()[2]).fold(f64::MIN, f64::max);
+        assert_eq!(z_max, from_positions);
+        // The angles of the ODE's Cartesian state start where the scene does.
+        let first = samples[0].columns();
+        let i = &scene.initial;
+        assert!((first.theta - i.theta).abs() < 1e-15, "{}", first.theta);
+        assert!((first.zeta - i.zeta).abs() < 1e-15, "{}", first.zeta);
+        assert!((first.theta_dot - i.theta_dot).abs() < 1e-14);
+        assert!((first.zeta_dot - i.zeta_dot).abs() < 1e-13);
+        assert!(theta_max >= i.theta);
     }
 }

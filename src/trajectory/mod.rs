@@ -10,7 +10,7 @@ mod whirl;
 pub use shake::ShakeSample;
 pub use vibrate::VibrateSample;
 pub use web3d::Web3dSample;
-pub use whirl::WhirlSample;
+pub use whirl::{WhirlColumns, WhirlSample, WhirlState};
 
 use std::fmt;
 

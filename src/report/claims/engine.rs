@@ -95,7 +95,7 @@ pub fn add_engine_values(
         let z_max = e
             .samples
             .iter()
-            .map(|s| s.position[2])
+            .map(WhirlSample::z)
             .fold(f64::NEG_INFINITY, f64::max);
         set(
             claims,

@@ -96,7 +96,7 @@ pub(super) fn whirl_claims(out: &mut Vec<Claim>) {
         .zip(&cartesian.samples)
         .map(|(a, b)| {
             (0..3)
-                .map(|i| (a.position[i] - b.position[i]).powi(2))
+                .map(|i| (a.position()[i] - b.position()[i]).powi(2))
                 .sum::<f64>()
                 .sqrt()
         })
@@ -135,12 +135,12 @@ pub(super) fn whirl_claims(out: &mut Vec<Claim>) {
     let printed: Vec<f64> = run
         .samples
         .iter()
-        .map(|s| l2 * s.theta_dot * s.theta.sin().powi(2))
+        .map(|s| l2 * s.theta_dot() * s.theta().sin().powi(2))
         .collect();
     let momentum: Vec<f64> = run
         .samples
         .iter()
-        .map(|s| l2 * s.theta.sin().powi(2) * (pendulum.omega + s.zeta_dot))
+        .map(|s| l2 * s.theta().sin().powi(2) * (pendulum.omega + s.zeta_dot()))
         .collect();
     let scale = momentum[0].abs();
     let (printed_drift, momentum_drift) = (
@@ -272,10 +272,10 @@ pub(super) fn whirl_claims(out: &mut Vec<Claim>) {
         N_EQUILIBRIA,
     ));
     let z_spread = |r: &Trajectory<WhirlSample>| {
-        let (lo, hi) = range(&r.samples.iter().map(|s| s.position[2]).collect::<Vec<_>>());
+        let (lo, hi) = range(&r.samples.iter().map(WhirlSample::z).collect::<Vec<_>>());
         hi - lo
     };
-    let thetas: Vec<f64> = cartesian.samples.iter().map(|s| s.theta).collect();
+    let thetas: Vec<f64> = cartesian.samples.iter().map(|s| s.theta()).collect();
     let (t_lo, t_hi) = range(&thetas);
     let tp = p4a.theta_plus().unwrap_or(f64::NAN);
     let deviation = (t_hi - tp).max(tp - t_lo);
@@ -323,7 +323,7 @@ pub(super) fn whirl_claims(out: &mut Vec<Claim>) {
     let z_max = c4
         .samples
         .iter()
-        .map(|s| s.position[2])
+        .map(WhirlSample::z)
         .fold(f64::NEG_INFINITY, f64::max);
     let (j0, j_web) = (p4c.initial_jacobi(&start_c), p4c.web_plane_jacobi());
     let z_bound = p4c
