@@ -52,7 +52,9 @@ impl Events<3> for TurningPoints<'_> {
 }
 
 fn shake_integrate(p: &ShakeParams, i: &ShakeInitial, t_end: f64, s: &OdeSettings) -> OdeRun<3> {
-    let direction = p.first_direction(i).expect("the figure scenes start moving");
+    let direction = p
+        .first_direction(i)
+        .expect("the figure scenes start moving");
     let y0 = State::<3>::new(i.x, i.vx, p.posture(direction));
     let p = *p;
     let rhs = move |_, y: &State<3>| {

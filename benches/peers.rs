@@ -423,8 +423,8 @@ fn main() {
     };
 
     // `integrate`: ode::integrate on the model's equations to the 1 ms grid, the work
-    // solve_ivp does; `solve`: the model's solve, which also turns every sample into the
-    // CSV's quantities (for the whirl, angles by atan2 and the pivot by sin/cos).
+    // solve_ivp does; `solve`: the model's solve, which also builds the trajectory from the
+    // states (the whirl's angles and pivot are computed later, when a sink asks for them).
     // The work–precision runs: shorter measurements (there are ~170 of them), same medians.
     let mut wp = Criterion::default()
         .output_directory(&criterion_dir)

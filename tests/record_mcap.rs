@@ -221,9 +221,12 @@ fn whirl_mcap_has_foxglove_schemas_counts_and_time_range_of_the_run() {
     assert_eq!(*log_time, nanos(sample.t));
     assert_eq!(middle["state"]["theta"].as_f64().unwrap(), sample.theta());
     assert_eq!(middle["state"]["x"].as_f64().unwrap(), sample.position()[0]);
-    let jacobi = scene
-        .params
-        .jacobi(sample.theta(), sample.theta_dot(), sample.zeta(), sample.zeta_dot());
+    let jacobi = scene.params.jacobi(
+        sample.theta(),
+        sample.theta_dot(),
+        sample.zeta(),
+        sample.zeta_dot(),
+    );
     assert_eq!(middle["jacobi"].as_f64().unwrap(), jacobi);
 
     // The body's transform is the sample's position.

@@ -700,8 +700,9 @@ def write_report(args, webdyn, ode_rows, eng_rows, wp, bead_rows):
         "",
         "`ode::integrate` is the work `solve_ivp` does (the model's right-hand side "
         "integrated to the 1 ms grid, events located and acted on) and the ratios are to "
-        "it; the model's `solve` adds turning every sample into the CSV's quantities (for "
-        "the whirl two atan2, a hypot and the pivot's sin/cos per sample).",
+        "it; the model's `solve` adds building the trajectory from the integrator's states "
+        "(the whirl's samples keep the state and compute their angles and pivot only when "
+        "a sink or a measure asks: docs/benchmarks.md, \"Samples on demand\").",
         "",
         "| scene | solver | wall time | RHS evaluations | steps | max error (m) | time / webdyn `integrate` |",
         "|---|---|---|---|---|---|---|",

@@ -222,9 +222,7 @@ impl Motion for WhirlScene {
                 )
             }
         );
-        let start = samples
-            .first()
-            .map_or(0.0, |s| jacobi(p, s));
+        let start = samples.first().map_or(0.0, |s| jacobi(p, s));
         let _ = writeln!(
             out,
             "  Jacobi integral drift: {:.2e} J/kg (of {start:.4e})",
@@ -268,18 +266,18 @@ impl Motion for WhirlScene {
     fn frequency(&self, trajectory: &Trajectory<WhirlSample>) -> Option<f64> {
         let t = trajectory.times();
         let theta: Vec<f64> = trajectory.samples.iter().map(WhirlSample::theta).collect();
-        let rate: Vec<f64> = trajectory.samples.iter().map(WhirlSample::theta_dot).collect();
+        let rate: Vec<f64> = trajectory
+            .samples
+            .iter()
+            .map(WhirlSample::theta_dot)
+            .collect();
         analysis::frequency(&analysis::turning_points(&t, &theta, &rate))
     }
 
     /// Largest change of the Jacobi integral along a run, J/kg.
     fn first_integral_drift(&self, trajectory: &Trajectory<WhirlSample>) -> f64 {
         let p = &self.params;
-        let values: Vec<f64> = trajectory
-            .samples
-            .iter()
-            .map(|s| jacobi(p, s))
-            .collect();
+        let values: Vec<f64> = trajectory.samples.iter().map(|s| jacobi(p, s)).collect();
         analysis::drift(&values)
     }
 }
@@ -388,7 +386,10 @@ mod tests {
         };
         assert!(samples.iter().all(WhirlSample::columns_computed));
         // The height read from the state is the position's z.
-        let from_positions = samples.iter().map(|s| s.position()[2]).fold(f64::MIN, f64::max);
+        let from_positions = samples
+            .iter()
+            .map(|s| s.position()[2])
+            .fold(f64::MIN, f64::max);
         assert_eq!(z_max, from_positions);
         // The angles of the ODE's Cartesian state start where the scene does.
         let first = samples[0].columns();
