@@ -4,6 +4,9 @@
 //! combinations, each run in a fresh folder with a small t_end and `--no-record` or
 //! `--csv`. For every case: the exit code is 0, 1 or 2; no panic; it ends within
 //! [`CASE_TIMEOUT`]; exit 2 writes nothing; an exit-0 run's CSVs hold only finite values.
+//! Every fourth case is one of issue 23's classes ([`output_case`]): outputs equal to
+//! inputs, long file names, control characters in scene names, Slurm option injection,
+//! edited or foreign files for --resume and merge, and two sweeps writing one output.
 //!
 //! Seeded, hand-rolled generator (SplitMix64) so a failure is reproduced by its seed: a
 //! fixed seed, plus one that rotates with the day (printed; set `WEBDYN_FUZZ_SEED` to
@@ -344,6 +347,308 @@ fn case(rng: &mut Rng) -> Result<(), String> {
     Ok(())
 }
 
+/// The sweep binary.
+fn sweep_exe() -> &'static str {
+    env!("CARGO_BIN_EXE_sweep")
+}
+
+/// Run `program` in `dir` to its end (at most [`CASE_TIMEOUT`]): exit code and stderr.
+fn run_to_end(program: &str, dir: &Path, args: &[String]) -> Result<(Option<i32>, String), String> {
+    let mut child = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut pipe = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = pipe.read_to_string(&mut text);
+        text
+    });
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > CASE_TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(format!("still running after {CASE_TIMEOUT:?}"));
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let stderr = reader.join().unwrap();
+    if stderr.contains("panicked") || !matches!(status.code(), Some(0..=2)) {
+        return Err(format!("exit {:?}: {stderr}", status.code()));
+    }
+    Ok((status.code(), stderr))
+}
+
+/// A sweep spec of 6 short whirl points.
+const SPEC: &str = "motion = \"whirl\"\nsolver = \"ode\"\noutcomes = [\"z_max_m\", \"ode_steps\"]\n\
+    [base.run]\nt_end = 0.1\n[base.whirl]\ninitial = [0.04, 0.01, 0.01, 0.05]\n\
+    [axes]\n\"whirl.omega\" = { from = 5, to = 6, n = 3 }\n\"whirl.initial[1]\" = [0.01, 2.0]\n";
+
+/// The classes of issue 23, one per case: an output that is an input, long file names,
+/// control characters in a scene name, Slurm option injection, edited or foreign files
+/// given to --resume and merge, and two sweeps writing one output at once. Each checks
+/// its own property besides the common ones (exit 0–2, no panic, no hang).
+fn output_case(rng: &mut Rng) -> Result<(), String> {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = "motion = \"whirl\"\nname = \"n\"\n[run]\nt_end = 0.05\n";
+    let strings = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<String>>();
+    match rng.below(6) {
+        // An output that is the scene: by name, through a symlink or a hard link.
+        0 => {
+            std::fs::write(d.join("s.toml"), scene).unwrap();
+            std::os::unix::fs::symlink("s.toml", d.join("l.out")).unwrap();
+            std::fs::hard_link(d.join("s.toml"), d.join("h.out")).unwrap();
+            let flag = rng.pick(&["--csv", "--rrd", "--mcap"]);
+            let target = rng.pick(&["s.toml", "./s.toml", "l.out", "h.out"]);
+            let mut args = strings(&["--scene", "s.toml", "--solver", "ode", flag, target]);
+            if flag == "--csv" {
+                args.push("--no-record".into());
+            }
+            let (code, stderr) = run_to_end(exe("whirl"), d, &args)?;
+            if code != Some(2) || std::fs::read_to_string(d.join("s.toml")).unwrap() != scene {
+                return Err(format!(
+                    "whirl {args:?}: exit {code:?}, the scene changed or was not refused: {stderr}"
+                ));
+            }
+        }
+        // A long --csv name around the file system's limit: refused up front or written,
+        // never a run that fails at its end.
+        1 => {
+            let len = 225 + rng.below(40);
+            let name = format!("{}.csv", "c".repeat(len));
+            let args = vec![
+                "--t-end".into(),
+                "0.05".into(),
+                "--solver".into(),
+                "ode".into(),
+                "--csv".into(),
+                name.clone(),
+                "--no-record".into(),
+            ];
+            let (code, stderr) = run_to_end(exe("whirl"), d, &args)?;
+            let written = files_in(d);
+            match code {
+                Some(0) if written == [name.clone()] => {}
+                Some(2) if written.is_empty() => {}
+                _ => {
+                    return Err(format!(
+                        "--csv of {} bytes: exit {code:?}, wrote {written:?}: {stderr}",
+                        name.len()
+                    ));
+                }
+            }
+        }
+        // A control character in the scene's name.
+        2 => {
+            let c = char::from_u32(
+                rng.pick(&["0", "7", "8", "9", "10", "13", "27", "127", "133"])
+                    .parse()
+                    .unwrap(),
+            )
+            .unwrap();
+            let name = format!("a{}b", c.escape_unicode());
+            std::fs::write(
+                d.join("s.toml"),
+                format!("motion = \"whirl\"\nname = \"{name}\"\n[run]\nt_end = 0.05\n"),
+            )
+            .unwrap();
+            let args = strings(&["--scene", "s.toml", "--solver", "ode"]);
+            let (code, stderr) = run_to_end(exe("whirl"), d, &args)?;
+            if code != Some(2) || files_in(d) != ["s.toml"] {
+                return Err(format!(
+                    "scene name {name:?}: exit {code:?}, files {:?}: {stderr}",
+                    files_in(d)
+                ));
+            }
+        }
+        // Slurm options and paths with line breaks, quotes, spaces, shell syntax.
+        3 => {
+            std::fs::write(d.join("spec.toml"), SPEC).unwrap();
+            let hostile = [
+                "debug",
+                "a,b",
+                "x\ntouch injected",
+                "x; touch injected",
+                "$(touch injected)",
+                "`touch injected`",
+                "a b",
+                "",
+                "1:00:00",
+                "2-00:00:00",
+                "60",
+                "1:00:00\ntouch injected",
+                "UNLIMITED",
+            ];
+            let mut args = strings(&["slurm", "spec.toml", "--tasks", "2"]);
+            for flag in ["--partition", "--time"] {
+                if rng.chance(70) {
+                    args.push(flag.into());
+                    args.push(rng.pick(&hostile).into());
+                }
+            }
+            let out = rng.pick(&[
+                "o.csv",
+                "with space/o.csv",
+                "q\"uote.csv",
+                "nl\nx.csv",
+                "sub",
+                "/dev/null",
+                "$(touch injected).csv",
+            ]);
+            std::fs::create_dir_all(d.join("sub")).unwrap();
+            args.push("--out".into());
+            args.push(out.into());
+            let (code, stderr) = run_to_end(sweep_exe(), d, &args)?;
+            let written: Vec<String> = files_in(d)
+                .into_iter()
+                .filter(|f| f.ends_with(".sbatch"))
+                .collect();
+            match code {
+                Some(0) => {
+                    for script in walk_paths(d)
+                        .iter()
+                        .filter(|p| p.extension().is_some_and(|e| e == "sbatch"))
+                    {
+                        let text = std::fs::read_to_string(script).unwrap();
+                        // Only comments, directives, the exec line and its continuations.
+                        let mut continued = false;
+                        for line in text.lines() {
+                            let ok =
+                                line.starts_with('#') || line.starts_with("exec ") || continued;
+                            if !ok {
+                                return Err(format!(
+                                    "sweep {args:?}: a shell command in {}: {line:?}\n{text}",
+                                    script.display()
+                                ));
+                            }
+                            continued = line.ends_with('\\');
+                        }
+                    }
+                }
+                Some(2) if written.is_empty() => {}
+                _ => {
+                    return Err(format!(
+                        "sweep {args:?}: exit {code:?}, scripts {written:?}: {stderr}"
+                    ));
+                }
+            }
+            if d.join("injected").exists() {
+                return Err(format!("sweep {args:?}: an injected command ran"));
+            }
+        }
+        // An edited row or header given to --resume or merge --spec.
+        4 => {
+            std::fs::write(d.join("spec.toml"), SPEC).unwrap();
+            let full_args = strings(&["spec.toml", "--out", "full.csv"]);
+            let (code, stderr) = run_to_end(sweep_exe(), d, &full_args)?;
+            if code != Some(0) {
+                return Err(format!("sweep: exit {code:?}: {stderr}"));
+            }
+            let full = std::fs::read_to_string(d.join("full.csv")).unwrap();
+            let mut lines: Vec<String> = full.lines().map(str::to_string).collect();
+            let i = rng.below(lines.len());
+            let edit = rng.below(4);
+            lines[i] = match edit {
+                0 => lines[i].replacen(',', ",9", 1),
+                1 => lines[i].replace("ok", "GARBAGE"),
+                2 => format!("{},x", lines[i]),
+                _ => lines[i].chars().rev().collect(),
+            };
+            // Merge needs every point; a resumed file may stop after any line.
+            let merge = rng.chance(50);
+            let keep = if merge {
+                lines.len()
+            } else {
+                i + 1 + rng.below(lines.len() - i)
+            };
+            let edited: String = lines[..keep].iter().map(|l| format!("{l}\n")).collect();
+            let changed = !full.starts_with(&edited);
+            std::fs::write(d.join("e.csv"), &edited).unwrap();
+            let args = if merge {
+                strings(&["merge", "m.csv", "e.csv", "--spec", "spec.toml"])
+            } else {
+                strings(&["spec.toml", "--out", "e.csv", "--resume"])
+            };
+            let (code, stderr) = run_to_end(sweep_exe(), d, &args)?;
+            let result = if merge {
+                d.join("m.csv")
+            } else {
+                d.join("e.csv")
+            };
+            let now = std::fs::read_to_string(&result).unwrap_or_default();
+            let fine = match code {
+                Some(0) => now == full,
+                Some(2) => changed && (merge && !result.exists() || !merge && now == edited),
+                _ => false,
+            };
+            if !fine {
+                return Err(format!(
+                    "sweep {args:?} on line {i} edited ({edit}): exit {code:?}, result equal to the full run: {}: {stderr}\n{edited}",
+                    now == full
+                ));
+            }
+        }
+        // Two sweeps writing one output at once: each finishes or is refused, and the file
+        // is the single run's.
+        _ => {
+            std::fs::write(d.join("spec.toml"), SPEC).unwrap();
+            let (code, stderr) = run_to_end(
+                sweep_exe(),
+                d,
+                &strings(&["spec.toml", "--out", "full.csv"]),
+            )?;
+            if code != Some(0) {
+                return Err(format!("sweep: exit {code:?}: {stderr}"));
+            }
+            let modes = [&["--force"][..], &["--resume"], &[]];
+            let spawn = |extra: &[&str]| {
+                let mut args = strings(&["spec.toml", "--out", "o.csv", "--threads", "1"]);
+                args.extend(strings(extra));
+                let d = d.to_path_buf();
+                std::thread::spawn(move || run_to_end(sweep_exe(), &d, &args))
+            };
+            let a = spawn(modes[rng.below(3)]);
+            let b = spawn(modes[rng.below(3)]);
+            let (a, b) = (a.join().unwrap()?, b.join().unwrap()?);
+            let full = std::fs::read(d.join("full.csv")).unwrap();
+            if ![a.0, b.0].contains(&Some(0)) || std::fs::read(d.join("o.csv")).unwrap() != full {
+                return Err(format!(
+                    "two sweeps at once: exits {:?} and {:?}, file equal: {}: {} / {}",
+                    a.0,
+                    b.0,
+                    std::fs::read(d.join("o.csv")).unwrap() == full,
+                    a.1,
+                    b.1
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every file under `dir`, as paths.
+fn walk_paths(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            out.extend(walk_paths(&path));
+        } else {
+            out.push(path);
+        }
+    }
+    out
+}
+
 fn run_seed(seed: u64) {
     let cases: usize = std::env::var("WEBDYN_FUZZ_CASES")
         .ok()
@@ -354,7 +659,13 @@ fn run_seed(seed: u64) {
     let mut failures = Vec::new();
     let started = Instant::now();
     for k in 0..cases {
-        if let Err(e) = case(&mut rng) {
+        // Every fourth case is one of issue 23's classes.
+        let result = if k % 4 == 3 {
+            output_case(&mut rng)
+        } else {
+            case(&mut rng)
+        };
+        if let Err(e) = result {
             failures.push(format!("case {k}: {e}"));
             if failures.len() >= 5 {
                 break;

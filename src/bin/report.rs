@@ -25,6 +25,17 @@ fn main() -> ExitCode {
         eprintln!("report: error: {message}");
         return ExitCode::from(2);
     }
+    // SIGINT and SIGTERM stop the report as they stop the other commands: the staging
+    // folder is removed, the old report kept, exit 1.
+    webdyn::interrupt::install();
+    // A computation cut short by the signal may panic on its short data; the report then
+    // stops as interrupted (report::generate), so that panic's message is not shown.
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !webdyn::interrupt::requested() {
+            default_hook(info);
+        }
+    }));
     match report::generate(&ReportOptions {
         out_dir: args.out.clone(),
         quick: args.quick,

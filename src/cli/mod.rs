@@ -121,6 +121,17 @@ impl CommonArgs {
                 csv.display()
             )));
         }
+        // A folder (`--csv .`, `--csv out`) is refused with both solvers too: the names
+        // derived from it (`out-ode.csv` beside the folder, `./-ode.csv`) are not what was
+        // asked for.
+        if let Some(csv) = &self.csv
+            && (csv.file_name().is_none() || record::resolve_target(csv).is_ok_and(|p| p.is_dir()))
+        {
+            return Err(CliError::BadInput(format!(
+                "--csv {}: is a folder; give a file name",
+                csv.display()
+            )));
+        }
         for solver in [Solver::Ode, Solver::Engine] {
             if let Some(path) = self.csv_path(solver) {
                 check_output("--csv", &path)?;
@@ -146,6 +157,12 @@ impl CommonArgs {
         outputs.extend(options.rrd.iter().map(|p| ("--rrd", p.clone())));
         outputs.extend(options.mcap.iter().map(|p| ("--mcap", p.clone())));
         check_distinct(&outputs)?;
+        if let Some(scene) = &self.scene {
+            for (flag, path) in &outputs {
+                record::check_not_input(flag, path, &[("--scene", scene)])
+                    .map_err(CliError::BadInput)?;
+            }
+        }
         if let rerun::Live::Connect(url) = &options.live
             && url.parse::<::rerun::external::re_uri::ProxyUri>().is_err()
         {
@@ -212,7 +229,13 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
     if let (SolverChoice::Engine, Some(why)) = (args.solver, unavailable) {
         return Err(CliError::BadInput(format!("--solver engine: {why}")));
     }
-    let warnings = motion::check_work(scene, args.solver).map_err(CliError::BadInput)?;
+    // The work checks weigh values together; the message names where they came from.
+    let origin = args.scene.as_ref().map_or_else(
+        || "the flags and the paper's defaults".to_string(),
+        |p| p.display().to_string(),
+    );
+    let warnings = motion::check_work(scene, args.solver)
+        .map_err(|m| CliError::BadInput(format!("{origin}: {m}")))?;
     args.check_outputs(scene)?;
     for warning in warnings {
         eprintln!("{}: {warning}", M::COMMAND);
@@ -333,7 +356,8 @@ pub fn finish(program: &str, result: Result<(), CliError>) -> ExitCode {
     }
 }
 
-fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
+/// Refuse `path` for `flag` unless [`record::check_writable`] accepts it.
+pub(crate) fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
     record::check_writable(path).map_err(|e| {
         CliError::BadInput(format!(
             "{flag} {}: cannot write there: {e}",

@@ -62,6 +62,10 @@ pub enum SweepCommand {
         /// The shard CSVs.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
+        /// The spec the shards were run from: their header must be its (spec digest
+        /// included) and every row's axis values its point's.
+        #[arg(long, value_name = "SPEC")]
+        spec: Option<PathBuf>,
     },
     /// Write the Slurm array job for SPEC (one task per shard, then a merge job that
     /// depends on them) and, with --submit, submit it.
@@ -118,8 +122,9 @@ fn default_out(spec: &Path) -> PathBuf {
 /// Run the `sweep` command.
 pub fn run(args: SweepArgs) -> Result<(), CliError> {
     match args.command {
-        Some(SweepCommand::Merge { out, shards }) => {
-            let points = sweep::merge(&out, &shards)?;
+        Some(SweepCommand::Merge { out, shards, spec }) => {
+            let spec = spec.map(|s| sweep::load(&s)).transpose()?;
+            let points = sweep::merge(&out, &shards, spec.as_ref())?;
             eprintln!(
                 "sweep: merged {} shards, {points} points → {}",
                 shards.len(),
@@ -162,6 +167,25 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
                 partition,
                 time,
             };
+            job.check().map_err(CliError::BadInput)?;
+            // Every file the job writes — the merged CSV, the scripts, the shards — lands
+            // beside --out: a folder or a device there is refused (`/dev/null` once gave
+            // `/dev/null.sbatch`), and none may be an input.
+            let resolved = crate::record::resolve_target(&job.out).unwrap_or(job.out.clone());
+            if resolved.is_dir() || crate::record::is_special_file(&resolved) {
+                return Err(CliError::BadInput(format!(
+                    "--out {}: is a folder or a device; give the merged CSV's file name (the scripts and shards go beside it)",
+                    job.out.display()
+                )));
+            }
+            let (array_path, merge_path) = job.script_paths();
+            // The shards differ only in their index: the last has the longest name.
+            let last_shard = job.shards().pop().unwrap_or(job.out.clone());
+            for written in [job.out.clone(), array_path, merge_path, last_shard] {
+                super::check_output("--out", &written)?;
+                crate::record::check_not_input("--out", &written, &loaded.inputs())
+                    .map_err(CliError::BadInput)?;
+            }
             let (array, merge) = job
                 .write()
                 .map_err(|e| CliError::BadInput(format!("cannot write the job scripts: {e}")))?;

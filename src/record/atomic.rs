@@ -51,6 +51,13 @@ pub fn is_special_file(path: &Path) -> bool {
     fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
+/// Longest file name most file systems take (Linux's `NAME_MAX`), bytes.
+pub const NAME_MAX: usize = 255;
+
+/// Longest target file name, bytes: its temporary name `.NAME.partial-PID` (a PID has at
+/// most 10 digits) must fit in [`NAME_MAX`].
+pub const MAX_TARGET_NAME: usize = NAME_MAX - ".".len() - ".partial-".len() - 10;
+
 /// The temporary name beside `target` for this process.
 fn temporary_name(target: &Path) -> PathBuf {
     let name = target
@@ -195,10 +202,20 @@ pub fn check_writable(target: &Path) -> io::Result<()> {
     if is_special_file(&resolved) {
         return Ok(());
     }
-    if resolved.file_name().is_none() {
+    let Some(name) = resolved.file_name() else {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "it has no file name",
+        ));
+    };
+    if name.len() > MAX_TARGET_NAME {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "its name is {} bytes; at most {MAX_TARGET_NAME} are allowed (it is written as \
+                 .NAME.partial-PID first, and a file name holds at most {NAME_MAX} bytes)",
+                name.len()
+            ),
         ));
     }
     // The nearest folder on the path that exists: the run would create the rest.
@@ -231,4 +248,59 @@ pub fn write_atomic(target: &Path, text: &[u8]) -> io::Result<()> {
     let mut file = AtomicFile::create(target)?;
     file.writer().write_all(text)?;
     file.commit()
+}
+
+/// Whether `a` and `b` name the same existing file: the same inode on the same device,
+/// after following symlinks, so hard links and symlinks to a file count as that file. A
+/// path that does not exist is no file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (fs::metadata(a), fs::metadata(b)) {
+            (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        match (fs::canonicalize(a), fs::canonicalize(b)) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        }
+    }
+}
+
+/// Whether the open `file` is the file at `path` now (the same inode): a file renamed
+/// over `path` since it was opened is not.
+pub fn same_file_handle(file: &File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
+    }
+}
+
+/// Refuse an output that is one of the run's inputs (`inputs`: each with what names it,
+/// a flag or "the spec's scene"): writing it would replace the input. Special files
+/// (`/dev/null`, a FIFO) are not replaced and may be both.
+pub fn check_not_input(flag: &str, output: &Path, inputs: &[(&str, &Path)]) -> Result<(), String> {
+    for (what, input) in inputs {
+        if same_file(output, input) && !is_special_file(output) {
+            return Err(format!(
+                "{flag} {}: is the same file as {what} {}; writing it would replace that input — give the output its own path",
+                output.display(),
+                input.display()
+            ));
+        }
+    }
+    Ok(())
 }

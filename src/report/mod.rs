@@ -65,50 +65,160 @@ fn write_file(dir: &Path, name: &str, text: &str, files: &mut Vec<PathBuf>) -> R
 /// Generate the whole report into `options.out_dir`, replacing what was there.
 pub fn generate(options: &ReportOptions) -> Result<ReportSummary, String> {
     let started = Instant::now();
-    let target = &options.out_dir;
-    check_replaceable(target)?;
+    check_replaceable(&options.out_dir)?;
+    // The folder's real place: `docs/report/.` or `x/..` must not put the staging folder
+    // inside the folder it replaces (`--out .` once deleted the whole folder).
+    let target = real_path(&options.out_dir)
+        .map_err(|e| format!("--out {}: {e}", options.out_dir.display()))?;
     // Built beside the target and swapped in at the end: a failed run leaves the old report.
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "report".into());
-    let staging = target.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+        .ok_or_else(|| format!("--out {}: has no folder name", options.out_dir.display()))?;
+    let beside =
+        |what: &str| target.with_file_name(format!(".{name}.{what}-{}", std::process::id()));
+    remove_stale_stagings(&target, &name);
+    let staging = beside("partial");
     if staging.exists() {
         std::fs::remove_dir_all(&staging)
             .map_err(|e| format!("{}: cannot clear: {e}", staging.display()))?;
     }
     std::fs::create_dir_all(staging.join("sweeps"))
         .map_err(|e| format!("{}: {e}", staging.display()))?;
-    let result = build(options, &staging, started);
+    // A signal stops the solvers early, and a figure or claim computed from a run cut
+    // short may panic on its short data: once a signal came, that is the stop, not a bug.
+    let built = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        build(options, &staging, started)
+    }));
+    let built = match built {
+        Ok(result) => result,
+        Err(_) if crate::interrupt::requested() => Err(String::new()),
+        Err(panic) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            std::panic::resume_unwind(panic)
+        }
+    };
+    let result = built.and_then(|summary| {
+        // A signal stops the solvers early: what they made is not the report.
+        if crate::interrupt::requested() {
+            return Err(String::new());
+        }
+        swap_in(&staging, &target, &beside("old"))?;
+        Ok(summary)
+    });
     match result {
         Ok(mut summary) => {
-            if target.exists() {
-                std::fs::remove_dir_all(target)
-                    .map_err(|e| format!("{}: cannot replace: {e}", target.display()))?;
-            }
-            std::fs::rename(&staging, target).map_err(|e| {
-                format!(
-                    "{}: cannot move the report into place: {e}",
-                    target.display()
-                )
-            })?;
             summary.files = summary
                 .files
                 .iter()
-                .filter_map(|f| f.strip_prefix(&staging).ok().map(|rel| target.join(rel)))
+                .filter_map(|f| {
+                    f.strip_prefix(&staging)
+                        .ok()
+                        .map(|rel| options.out_dir.join(rel))
+                })
                 .collect();
             Ok(summary)
         }
         Err(e) => {
             let _ = std::fs::remove_dir_all(&staging);
+            if crate::interrupt::requested() {
+                return Err("interrupted; the old report is kept".into());
+            }
             Err(e)
         }
     }
 }
 
+/// Remove the staging and set-aside folders (`.NAME.partial-PID`, `.NAME.old-PID`) beside
+/// `target` of runs that no longer live (a second signal or SIGKILL ends a run before it
+/// can clean up). Whether a PID lives is read from `/proc`; without it nothing is removed.
+fn remove_stale_stagings(target: &Path, name: &str) {
+    let Some(parent) = target.parent() else {
+        return;
+    };
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file_name = entry.file_name().to_string_lossy().into_owned();
+        let pid = [".partial-", ".old-"].iter().find_map(|kind| {
+            file_name
+                .strip_prefix(&format!(".{name}{kind}"))
+                .and_then(|p| p.parse::<u32>().ok())
+        });
+        let Some(pid) = pid else {
+            continue;
+        };
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        if is_dir && pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+}
+
+/// `path` with `.`, `..` and symlinks resolved: the folder itself if it exists, else its
+/// parent's real path joined with its name (the parent is created by the report).
+fn real_path(path: &Path) -> std::io::Result<PathBuf> {
+    if path.exists() {
+        return std::fs::canonicalize(path);
+    }
+    let absolute = std::path::absolute(path)?;
+    match (absolute.parent(), absolute.file_name()) {
+        (Some(parent), Some(name)) if parent.exists() => {
+            Ok(std::fs::canonicalize(parent)?.join(name))
+        }
+        _ => Ok(absolute),
+    }
+}
+
+/// Put the finished `staging` folder at `target`: the old report is first moved aside to
+/// `old` (so a failed rename puts it back), then removed.
+fn swap_in(staging: &Path, target: &Path, old: &Path) -> Result<(), String> {
+    let had_old = target.exists();
+    if had_old {
+        std::fs::rename(target, old).map_err(|e| {
+            format!(
+                "{}: cannot move the old report aside: {e}",
+                target.display()
+            )
+        })?;
+    }
+    if let Err(e) = std::fs::rename(staging, target) {
+        if had_old {
+            let _ = std::fs::rename(old, target);
+        }
+        return Err(format!(
+            "{}: cannot move the report into place: {e}",
+            target.display()
+        ));
+    }
+    if had_old {
+        std::fs::remove_dir_all(old)
+            .map_err(|e| format!("{}: cannot remove the old report: {e}", old.display()))?;
+    }
+    Ok(())
+}
+
 /// The report replaces its output folder, so refuse one that is not a previous report: an
-/// existing folder must be empty or hold a README.md that starts with the report's title.
+/// existing folder must be empty or hold a README.md that starts with the report's title
+/// and nothing but what a report writes (README.md, PNGs and CSVs, the `sweeps/` and
+/// `web3d/` folders of CSVs and PNGs) — a user's notes beside it are never deleted — and
+/// it must not be the current folder or one that holds it.
 pub fn check_replaceable(dir: &Path) -> Result<(), String> {
+    // Bad outputs are bad input (exit 2, before any work): the staging folder is made
+    // beside the report, and the old report's files are removed from inside it.
+    let real = real_path(dir).map_err(|e| format!("--out {}: {e}", dir.display()))?;
+    let mut probes = vec![real.with_file_name(".webdyn-report-probe")];
+    if real.is_dir() {
+        probes.push(real.join(".webdyn-report-probe"));
+    }
+    for probe in probes {
+        record::check_writable(&probe)
+            .map_err(|e| format!("--out {}: cannot write there: {e}", dir.display()))?;
+    }
     if !dir.exists() {
         return Ok(());
     }
@@ -118,19 +228,71 @@ pub fn check_replaceable(dir: &Path) -> Result<(), String> {
             dir.display()
         ));
     }
+    if let (Ok(real), Ok(here)) = (
+        std::fs::canonicalize(dir),
+        std::env::current_dir().and_then(std::fs::canonicalize),
+    ) && here.starts_with(&real)
+    {
+        return Err(format!(
+            "--out {}: is the current folder or holds it; the report replaces its folder              whole, so give it a folder of its own (e.g. --out docs/report)",
+            dir.display()
+        ));
+    }
     let empty = std::fs::read_dir(dir)
         .map(|mut d| d.next().is_none())
         .unwrap_or(false);
+    if empty {
+        return Ok(());
+    }
     let is_report =
         std::fs::read_to_string(dir.join("README.md")).is_ok_and(|t| t.starts_with(TITLE));
-    if empty || is_report {
-        Ok(())
-    } else {
-        Err(format!(
+    if !is_report {
+        return Err(format!(
             "--out {}: refusing to replace a folder that is not a webdyn report (no README.md starting with \"{TITLE}\")",
             dir.display()
-        ))
+        ));
     }
+    if let Some(foreign) = foreign_file(dir, true) {
+        return Err(format!(
+            "--out {}: holds {}, which the report does not write; the report replaces its \
+             folder whole, so move that file or choose another --out",
+            dir.display(),
+            foreign.display()
+        ));
+    }
+    Ok(())
+}
+
+/// The first entry of `dir` that a report does not write (see [`check_replaceable`]);
+/// `top` is the report folder itself, where `sweeps/`, `web3d/` and README.md belong.
+fn foreign_file(dir: &Path, top: bool) -> Option<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Some(dir.to_path_buf());
+    };
+    let mut entries: Vec<_> = entries.flatten().collect();
+    entries.sort_by_key(|e| e.file_name());
+    for entry in entries {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let kind = entry.file_type().ok();
+        let is_dir = kind.is_some_and(|k| k.is_dir());
+        let is_file = kind.is_some_and(|k| k.is_file());
+        let ours = if is_dir {
+            top && (name == "sweeps" || name == "web3d")
+        } else {
+            is_file
+                && (name.ends_with(".png")
+                    || name.ends_with(".csv")
+                    || (top && name == "README.md"))
+        };
+        if !ours {
+            return Some(path);
+        }
+        if is_dir && let Some(inner) = foreign_file(&path, false) {
+            return Some(inner);
+        }
+    }
+    None
 }
 
 /// First line of the report's README.md; marks a folder the report may replace.

@@ -84,10 +84,16 @@ pub(crate) fn read_text_file(path: &Path, what: &str) -> Result<String, SceneErr
         .map_err(|e| error(format!("cannot read the {what}: not UTF-8 text ({e})")))
 }
 
-/// Whether a scene's `name` is a plain file name: not empty, no path separator or NUL,
-/// not `.` or `..` (so `recordings/<command>-<name>` stays in `recordings/`).
+/// Whether a scene's `name` is a plain file name: not empty, no path separator, NUL or
+/// other control character (a newline or BEL in a file name breaks every listing and
+/// script that reads it), not `.` or `..` (so `recordings/<command>-<name>` stays in
+/// `recordings/`).
 fn is_plain_name(name: &str) -> bool {
-    !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
+    !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\'])
+        && !name.chars().any(char::is_control)
 }
 
 /// Read and parse a scene file — or `text`, the scene's contents given directly (a sweep's
@@ -113,9 +119,10 @@ pub(super) fn read(
             origin,
             key: "name".into(),
             message: format!(
-                "\"{}\": expected a plain file name (no /, \\, NUL, \".\" or \"..\"): it names \
-                 the files in recordings/ and must not leave that folder",
-                cap_echo(name, ECHO_LIMIT)
+                "\"{}\": expected a plain file name (no /, \\, control characters such as a \
+                 newline or NUL, \".\" or \"..\"): it names the files in recordings/ and must not \
+                 leave that folder",
+                cap_echo(&name.escape_debug().to_string(), ECHO_LIMIT)
             ),
         });
     }

@@ -215,6 +215,16 @@ impl MotionFn for Run<'_> {
     }
 }
 
+/// The CSV header `spec` writes, for the spec's motion.
+struct Header<'a>(&'a Spec);
+
+impl MotionFn for Header<'_> {
+    type Output = Result<String, SceneError>;
+    fn call<M: Motion>(self) -> Self::Output {
+        Ok(table::header(self.0, &check_outcomes::<M>(self.0)?))
+    }
+}
+
 /// Measure one grid point: its scene, the solvers, the measures; `Err` is the reason of a
 /// failed point (a scene refused in this combination, a step too coarse, a solver failure,
 /// a non-finite state, a panic).
@@ -262,6 +272,8 @@ struct Ordered {
     next: usize,
     pending: BTreeMap<usize, String>,
     file: std::fs::File,
+    /// The old table a `--force` run replaces, until the new one has its first row.
+    replacing: Option<Replacing>,
     error: Option<io::Error>,
 }
 
@@ -275,6 +287,12 @@ impl Ordered {
                 return;
             }
             self.next += 1;
+            if let Some(replacing) = self.replacing.take()
+                && let Err(e) = replacing.commit(&self.file)
+            {
+                self.error.get_or_insert(e);
+                return;
+            }
         }
     }
 }
@@ -284,13 +302,28 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
     let measures = check_outcomes::<M>(spec)?;
     let header = table::header(spec, &measures);
     let range = options.shard.range(spec.points);
-    let (file, resumed) = open_output(
-        &options.out,
-        &header,
-        spec.points,
-        range.clone(),
-        options.existing,
-    )?;
+    // As `sweep slurm --tasks` is: a shard count beyond the points would give empty
+    // shards, header-only files that look like finished work.
+    if options.shard.count > spec.points {
+        return Err(SweepError::BadInput(format!(
+            "--shard {}/{}: more shards than the grid's {} points",
+            options.shard.index, options.shard.count, spec.points
+        )));
+    }
+    // Bad outputs are bad input: refused (exit 2) before any point runs.
+    crate::record::check_writable(&options.out).map_err(|e| {
+        SweepError::BadInput(format!(
+            "{}: cannot write there: {e}",
+            options.out.display()
+        ))
+    })?;
+    crate::record::check_not_input("--out", &options.out, &spec.inputs())
+        .map_err(SweepError::BadInput)?;
+    let OutputFile {
+        file,
+        resumed,
+        replacing,
+    } = open_output(&options.out, spec, &header, range.clone(), options.existing)?;
     let todo: Vec<usize> = range.clone().skip(resumed).collect();
     let bar = if options.progress {
         let bar = indicatif::ProgressBar::new(todo.len() as u64);
@@ -313,6 +346,7 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
         next: 0,
         pending: BTreeMap::new(),
         file,
+        replacing,
         error: None,
     });
     let next = AtomicUsize::new(0);
@@ -358,8 +392,29 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
         }
     });
     bar.finish_and_clear();
-    let ordered = ordered.into_inner().unwrap_or_else(|p| p.into_inner());
+    let mut ordered = ordered.into_inner().unwrap_or_else(|p| p.into_inner());
     let written = ordered.next;
+    // A --force run that wrote no row: a finished one (a shard with no points) puts its
+    // header-only table in place; a stopped one leaves the old table.
+    if let Some(replacing) = ordered.replacing.take() {
+        let finished = ordered.error.is_none() && !interrupt::requested() && written == todo.len();
+        if !finished {
+            replacing.abandon();
+            let why = ordered.error.map_or("stopped".to_string(), |e| {
+                format!("writing the first row failed: {e}")
+            });
+            return Err(SweepError::Stopped(format!(
+                "{why} before the first row; {} is unchanged (the old table is kept)",
+                options.out.display()
+            )));
+        }
+        replacing.commit(&ordered.file).map_err(|e| {
+            SweepError::Stopped(format!(
+                "{}: {e}; the old table is kept",
+                options.out.display()
+            ))
+        })?;
+    }
     if let Some(e) = ordered.error {
         return Err(SweepError::Stopped(format!(
             "{}: writing a row failed after {} of {} points: {e}",
@@ -385,71 +440,253 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
     })
 }
 
+/// A `--force` run over a finished table: the new table is written under a temporary
+/// name beside it and renamed over it once it holds its header and first row, so a run
+/// that fails before (a full disk, a signal) leaves the old table as it was. The old
+/// file stays open, and locked, until then.
+struct Replacing {
+    temporary: PathBuf,
+    target: PathBuf,
+    _old: std::fs::File,
+}
+
+impl Replacing {
+    /// Put the new table (the temporary file, `new`) in place of the old.
+    fn commit(self, new: &std::fs::File) -> io::Result<()> {
+        new.sync_all()?;
+        std::fs::rename(&self.temporary, &self.target)
+    }
+
+    /// Give up the new table: the old one stays.
+    fn abandon(self) {
+        let _ = std::fs::remove_file(&self.temporary);
+    }
+}
+
+/// The file rows are appended to, locked for the run, and the old table it replaces.
+struct OutputFile {
+    file: std::fs::File,
+    resumed: usize,
+    replacing: Option<Replacing>,
+}
+
+/// Take the run's advisory lock on `file` (`flock`, released when the file is closed —
+/// by the kernel too when the process is killed). `Ok(false)`: another process holds it.
+/// A file system without locks (some network mounts) gets no lock, with a warning.
+fn lock(file: &std::fs::File, out: &Path) -> Result<bool, SweepError> {
+    match file.try_lock() {
+        Ok(()) => Ok(true),
+        Err(std::fs::TryLockError::WouldBlock) => Ok(false),
+        Err(std::fs::TryLockError::Error(e)) => {
+            eprintln!(
+                "sweep: warning: {}: cannot lock it ({e}); a second sweep writing it at the same time would not be refused",
+                out.display()
+            );
+            Ok(true)
+        }
+    }
+}
+
 /// Open the output for appending rows: a new file with `header`, or (resuming) the
-/// existing one after checking it is this sweep's, cut after its last complete row.
-/// Returns the file and the number of this shard's points already in it.
+/// existing one after checking it is this sweep's, cut after its last complete row; or
+/// (replacing) a new table that takes the old one's place at its first row. The output
+/// is locked for the run: a second sweep writing it at the same time is refused. A file
+/// that holds no complete header (0 bytes, or a run killed while writing it) is treated
+/// as empty.
 fn open_output(
     out: &Path,
+    spec: &Spec,
     header: &str,
-    points: usize,
     range: std::ops::Range<usize>,
     existing: Existing,
-) -> Result<(std::fs::File, usize), SweepError> {
+) -> Result<OutputFile, SweepError> {
+    use std::io::{Read, Seek};
     let bad = |m: String| SweepError::BadInput(format!("{}: {m}", out.display()));
-    let exists = out.exists();
-    if exists && existing == Existing::Refuse {
-        return Err(bad(
-            "exists; run with --resume to continue it, or --force to start it again".into(),
-        ));
-    }
-    if exists && existing == Existing::Resume {
-        let file = table::read(out).map_err(|e| bad(format!("cannot resume: {e}")))?;
-        if file.header != header || file.points != points {
-            return Err(bad(
-                "was written by another spec (its header differs); remove it or choose another --out".into(),
-            ));
+    let busy = || {
+        bad(
+            "another sweep is writing it now (it holds the file's lock); wait for that run to \
+             end, or choose another --out"
+                .into(),
+        )
+    };
+    let target =
+        crate::record::resolve_target(out).map_err(|e| bad(format!("cannot write there: {e}")))?;
+    // A device or FIFO (`--out /dev/null`) is written to directly: nothing to lock, resume
+    // or replace.
+    if crate::record::is_special_file(&target) {
+        match existing {
+            Existing::Refuse => {
+                return Err(bad(
+                    "exists; run with --resume to continue it, or --force to start it again".into(),
+                ));
+            }
+            Existing::Resume => return Err(bad("cannot resume: not a regular file".into())),
+            Existing::Replace => {}
         }
-        let expected: Vec<usize> = range.clone().take(file.rows.len()).collect();
-        let found: Vec<usize> = file.rows.iter().map(|r| r.0).collect();
-        if found != expected {
-            return Err(bad(format!(
-                "its rows are not the first points of this shard ({}..{}) in order; remove it to start again",
-                range.start, range.end
-            )));
-        }
-        // Appending after a cut to the last complete row (a kill can leave half a row).
-        let handle = std::fs::OpenOptions::new()
-            .append(true)
-            .open(out)
-            .and_then(|f| f.set_len(file.complete_bytes as u64).map(|()| f))
-            .map_err(|e| bad(format!("cannot resume: {e}")))?;
-        return Ok((handle, file.rows.len()));
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&target)
+            .map_err(|e| bad(format!("cannot write there: {e}")))?;
+        file.write_all(header.as_bytes())
+            .map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
+        return Ok(OutputFile {
+            file,
+            resumed: 0,
+            replacing: None,
+        });
     }
-    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+    if let Some(parent) = target.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent)
             .map_err(|e| bad(format!("cannot create its folder: {e}")))?;
     }
-    let mut file =
-        std::fs::File::create(out).map_err(|e| bad(format!("cannot write there: {e}")))?;
-    file.write_all(header.as_bytes())
-        .map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
-    Ok((file, 0))
+    // Opened without truncating, then locked, then checked to be still the file at the
+    // path (a --force run may have renamed a new table over it in between).
+    let mut attempts = 0;
+    let (mut file, created) = loop {
+        let created = !target.exists();
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&target)
+            .map_err(|e| bad(format!("cannot write there: {e}")))?;
+        if !lock(&file, out)? {
+            return Err(busy());
+        }
+        if crate::record::same_file_handle(&file, &target) {
+            break (file, created);
+        }
+        attempts += 1;
+        if attempts == 3 {
+            return Err(busy());
+        }
+    };
+    let mut text = String::new();
+    file.read_to_string(&mut text)
+        .map_err(|e| bad(format!("cannot read it: {e}")))?;
+    let write_header = |file: &mut std::fs::File| -> io::Result<()> {
+        file.set_len(0)?;
+        file.seek(io::SeekFrom::Start(0))?;
+        file.write_all(header.as_bytes())
+    };
+    if created || table::is_unstarted(&text) {
+        if let Err(e) = write_header(&mut file) {
+            // Nothing of value was there: leave no header cut short behind.
+            let _ = std::fs::remove_file(&target);
+            return Err(SweepError::Stopped(format!("{}: {e}", out.display())));
+        }
+        return Ok(OutputFile {
+            file,
+            resumed: 0,
+            replacing: None,
+        });
+    }
+    match existing {
+        Existing::Refuse => Err(bad(
+            "exists; run with --resume to continue it, or --force to start it again".into(),
+        )),
+        Existing::Resume => {
+            let found = table::parse_text(&text).map_err(|e| bad(format!("cannot resume: {e}")))?;
+            if found.header != header || found.points != spec.points {
+                return Err(bad(
+                    "was written by another spec (its header or spec digest differs); remove it or choose another --out".into(),
+                ));
+            }
+            let expected: Vec<usize> = range.clone().take(found.rows.len()).collect();
+            let points: Vec<usize> = found.rows.iter().map(|r| r.0).collect();
+            if points != expected {
+                return Err(bad(format!(
+                    "its rows are not the first points of this shard ({}..{}) in order; remove it to start again",
+                    range.start, range.end
+                )));
+            }
+            for (point, line) in &found.rows {
+                table::check_row(Some(spec), header, *point, line).map_err(|m| {
+                    bad(format!(
+                        "cannot resume: {m}; remove it or start again with --force"
+                    ))
+                })?;
+            }
+            // Appending after a cut to the last complete row (a kill can leave half a row).
+            file.set_len(found.complete_bytes as u64)
+                .and_then(|()| file.seek(io::SeekFrom::End(0)))
+                .map_err(|e| bad(format!("cannot resume: {e}")))?;
+            Ok(OutputFile {
+                file,
+                resumed: found.rows.len(),
+                replacing: None,
+            })
+        }
+        Existing::Replace => {
+            crate::record::remove_stale_partials(&target);
+            let name = target
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let temporary =
+                target.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+            let mut new = std::fs::File::create(&temporary)
+                .map_err(|e| bad(format!("cannot write there: {e}")))?;
+            // Locked before it takes the old one's place, so the lock never lapses.
+            lock(&new, out)?;
+            if let Err(e) = new.write_all(header.as_bytes()) {
+                let _ = std::fs::remove_file(&temporary);
+                return Err(SweepError::Stopped(format!(
+                    "{}: {e}; the old table is kept",
+                    out.display()
+                )));
+            }
+            Ok(OutputFile {
+                file: new,
+                resumed: 0,
+                replacing: Some(Replacing {
+                    temporary,
+                    target,
+                    _old: file,
+                }),
+            })
+        }
+    }
 }
 
 /// Join shard outputs into `out`: every point of the grid exactly once, in grid order, the
-/// header checked equal across shards; the bytes are those of the single-machine run.
+/// header (with its spec digest) checked equal across shards and every row's cells and
+/// status checked; with `spec` (`--spec`), the header must be the spec's and every row's
+/// axis values those of its point. The bytes are those of the single-machine run.
 /// Written atomically: on any error nothing is written.
-pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<usize, SweepError> {
+pub fn merge(out: &Path, shards: &[PathBuf], spec: Option<&Spec>) -> Result<usize, SweepError> {
+    crate::record::check_writable(out)
+        .map_err(|e| SweepError::BadInput(format!("{}: cannot write there: {e}", out.display())))?;
+    let expected = match spec {
+        Some(spec) => Some(motion::with_motion(spec.motion, Header(spec))?),
+        None => None,
+    };
     let mut header: Option<(String, usize, &Path)> = None;
     let mut rows: BTreeMap<usize, String> = BTreeMap::new();
     let mut duplicates = Vec::new();
     for path in shards {
+        crate::record::check_not_input("merge OUT", out, &[("the shard", path)])
+            .map_err(SweepError::BadInput)?;
         let file = table::read(path).map_err(|e| SweepError::BadInput(e.to_string()))?;
+        if let (Some(expected), Some(spec)) = (&expected, spec)
+            && (file.header != *expected || file.points != spec.points)
+        {
+            return Err(SweepError::BadInput(format!(
+                "{}: was written by another spec than {} (its header or spec digest differs)",
+                path.display(),
+                spec.path.display()
+            )));
+        }
+        for (point, line) in &file.rows {
+            table::check_row(spec, &file.header, *point, line)
+                .map_err(|m| SweepError::BadInput(format!("{}: {m}", path.display())))?;
+        }
         match &header {
             None => header = Some((file.header.clone(), file.points, path)),
             Some((h, _, first)) if *h != file.header => {
                 return Err(SweepError::BadInput(format!(
-                    "{} and {}: different headers; they come from different specs",
+                    "{} and {}: different headers (or spec digests); they come from different specs",
                     first.display(),
                     path.display()
                 )));

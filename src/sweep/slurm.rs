@@ -27,6 +27,67 @@ pub struct Job {
     pub time: Option<String>,
 }
 
+/// Check a `--partition` value: Slurm partition names, comma-separated, each of letters,
+/// digits, `_`, `-` and `.` (a newline there once became a shell command in the script).
+pub fn check_partition(text: &str) -> Result<(), String> {
+    let plain = |name: &str| {
+        !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+    };
+    if text.split(',').all(plain) {
+        Ok(())
+    } else {
+        Err(format!(
+            "--partition {}: expected partition names of letters, digits, _, - and . (comma-separated)",
+            crate::scene::cap_echo(&text.escape_debug().to_string(), crate::scene::ECHO_LIMIT)
+        ))
+    }
+}
+
+/// Check a `--time` value in one of Slurm's formats: `M`, `M:S`, `H:M:S`, `D-H`, `D-H:M`,
+/// `D-H:M:S` (digits only), or `UNLIMITED`/`INFINITE`.
+pub fn check_time(text: &str) -> Result<(), String> {
+    let digits = |p: &str| !p.is_empty() && p.len() <= 9 && p.chars().all(|c| c.is_ascii_digit());
+    let clock = |t: &str, most: usize| {
+        let parts: Vec<&str> = t.split(':').collect();
+        parts.len() <= most && parts.iter().all(|p| digits(p))
+    };
+    let ok = match text.split_once('-') {
+        _ if matches!(text, "UNLIMITED" | "INFINITE") => true,
+        Some((days, rest)) => digits(days) && clock(rest, 3),
+        None => clock(text, 3),
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "--time {}: expected a Slurm time limit: minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S (e.g. 1:00:00)",
+            crate::scene::cap_echo(&text.escape_debug().to_string(), crate::scene::ECHO_LIMIT)
+        ))
+    }
+}
+
+/// Check that `path` can be written into a job script: an `#SBATCH` line takes it in
+/// double quotes (so a space is kept), which cannot hold a line break or a `"`.
+pub fn check_script_path(what: &str, path: &Path) -> Result<(), String> {
+    let text = path.display().to_string();
+    if text.contains(['\n', '\r', '"', '\0']) || text.chars().any(char::is_control) {
+        return Err(format!(
+            "{what} {}: a path in a Slurm script cannot hold a line break, a control character or a \"",
+            crate::scene::cap_echo(&text.escape_debug().to_string(), crate::scene::ECHO_LIMIT)
+        ));
+    }
+    Ok(())
+}
+
+/// A value in double quotes for an `#SBATCH` line (sbatch strips them; checked by
+/// [`check_script_path`] to hold no `"` or line break).
+fn directive_value(text: &str) -> String {
+    format!("\"{text}\"")
+}
+
 /// Quote `text` for a POSIX shell.
 fn quote(text: &str) -> String {
     format!("'{}'", text.replace('\'', r"'\''"))
@@ -57,8 +118,26 @@ impl Job {
             .collect()
     }
 
+    /// Check every value the scripts will hold (see [`check_partition`], [`check_time`],
+    /// [`check_script_path`]), before anything is written.
+    pub fn check(&self) -> Result<(), String> {
+        if let Some(p) = &self.partition {
+            check_partition(p)?;
+        }
+        if let Some(t) = &self.time {
+            check_time(t)?;
+        }
+        check_script_path("--out", &self.out)?;
+        check_script_path("the spec", &self.spec)?;
+        check_script_path("the sweep program", &self.binary)
+    }
+
     fn directives(&self, name: &str, log: &str) -> String {
-        let mut s = format!("#SBATCH --job-name={name}\n#SBATCH --output={log}\n");
+        let mut s = format!(
+            "#SBATCH --job-name={}\n#SBATCH --output={}\n",
+            directive_value(name),
+            directive_value(log)
+        );
         if let Some(p) = &self.partition {
             s.push_str(&format!("#SBATCH --partition={p}\n"));
         }
@@ -118,8 +197,9 @@ impl Job {
         );
         let shards: Vec<String> = self.shards().iter().map(|p| path(p)).collect();
         s.push_str(&format!(
-            "exec {} merge {} \\\n  {}\n",
+            "exec {} merge --spec {} {} \\\n  {}\n",
             path(&self.binary),
+            path(&self.spec),
             path(&self.out),
             shards.join(" \\\n  ")
         ));
@@ -135,7 +215,7 @@ impl Job {
         )
     }
 
-    /// Write both scripts; returns their paths.
+    /// Write both scripts; returns their paths. Call [`Job::check`] first.
     pub fn write(&self) -> std::io::Result<(PathBuf, PathBuf)> {
         let (array, merge) = self.script_paths();
         for (p, text) in [(&array, self.array_script()), (&merge, self.merge_script())] {

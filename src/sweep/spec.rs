@@ -78,6 +78,8 @@ pub struct Dimension {
 pub struct Spec {
     /// The spec file.
     pub path: PathBuf,
+    /// The base scene file the spec names (`scene = ...`), relative paths resolved.
+    pub scene_file: Option<PathBuf>,
     /// The motion swept.
     pub motion: scene::Motion,
     /// Which solvers run at each point.
@@ -121,13 +123,16 @@ pub fn load(path: &Path) -> Result<Spec, SceneError> {
             ),
         ));
     };
-    let mut base = match &raw.scene {
+    let scene_file = raw
+        .scene
+        .as_ref()
+        .map(|file| path.parent().unwrap_or(Path::new("")).join(file));
+    let mut base = match &scene_file {
         None => Table::new(),
         Some(file) => {
-            let file = path.parent().unwrap_or(Path::new("")).join(file);
-            let text = scene::read_text_file(&file, "scene file")?;
+            let text = scene::read_text_file(file, "scene file")?;
             toml::from_str::<Table>(&text)
-                .map_err(|e| error(&file, "", format!("not a scene file: {e}")))?
+                .map_err(|e| error(file, "", format!("not a scene file: {e}")))?
         }
     };
     // A scene file's name and description say nothing about a point.
@@ -161,6 +166,7 @@ pub fn load(path: &Path) -> Result<Spec, SceneError> {
             values,
         });
     }
+    check_overlaps(path, &axes)?;
     let dimensions = dimensions(path, &axes, raw.zip.unwrap_or_default())?;
     let points = dimensions
         .iter()
@@ -177,6 +183,7 @@ pub fn load(path: &Path) -> Result<Spec, SceneError> {
         })? as usize;
     Ok(Spec {
         path: path.to_path_buf(),
+        scene_file,
         motion,
         solver: raw.solver.unwrap_or(SolverChoice::Ode),
         outcomes: raw.outcomes,
@@ -369,6 +376,82 @@ fn dimensions(
     Ok(dims)
 }
 
+/// `value` as text in one normal form: tables with their keys sorted, strings and keys
+/// quoted, numbers in Rust's shortest round-trip form (an integer and a float stay
+/// distinct, as TOML keeps them).
+fn canonical(value: &Value, out: &mut String) {
+    match value {
+        Value::Table(table) => {
+            let mut keys: Vec<&String> = table.keys().collect();
+            keys.sort();
+            out.push('{');
+            for key in keys {
+                out.push_str(&format!("{key:?}="));
+                canonical(&table[key.as_str()], out);
+                out.push(',');
+            }
+            out.push('}');
+        }
+        Value::Array(values) => {
+            out.push('[');
+            for v in values {
+                canonical(v, out);
+                out.push(',');
+            }
+            out.push(']');
+        }
+        Value::String(s) => out.push_str(&format!("{s:?}")),
+        Value::Integer(i) => out.push_str(&format!("i{i}")),
+        Value::Float(f) => out.push_str(&format!("f{f:?}")),
+        Value::Boolean(b) => out.push_str(&b.to_string()),
+        Value::Datetime(d) => out.push_str(&format!("d{d}")),
+    }
+}
+
+/// Refuse two axes that set the same value or one inside the other (`whirl.initial` and
+/// `whirl.initial[0]`, `vibrate.start` and `vibrate.start.radius`, `x.a[0]` and `x.a[00]`):
+/// the later would overwrite part of the earlier, and rows labelled differently would be
+/// the same scene.
+fn check_overlaps(path: &Path, axes: &[Axis]) -> Result<(), SceneError> {
+    /// A key as its path of table names and array indices.
+    fn components(key: &str) -> Vec<String> {
+        parse_key(key)
+            .map(|steps| {
+                steps
+                    .iter()
+                    .flat_map(|s| {
+                        std::iter::once(format!("k{}", s.name))
+                            .chain(s.indices.iter().map(|i| format!("i{i}")))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+    let paths: Vec<Vec<String>> = axes.iter().map(|a| components(&a.key)).collect();
+    for i in 0..axes.len() {
+        for j in i + 1..axes.len() {
+            let (a, b) = (&paths[i], &paths[j]);
+            let n = a.len().min(b.len());
+            if a[..n] == b[..n] {
+                return Err(error(
+                    path,
+                    &format!("axes.\"{}\"", axes[j].key),
+                    format!(
+                        "overlaps the axis \"{}\" (one sets {} the other sets); give each scene value one axis",
+                        axes[i].key,
+                        if a.len() == b.len() {
+                            "the value"
+                        } else {
+                            "part of what"
+                        }
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// One step of a key path: a table key with the array indices after it.
 struct Step<'a> {
     name: &'a str,
@@ -462,6 +545,44 @@ fn set(table: &mut Table, key: &str, value: Value) -> Result<(), String> {
 }
 
 impl Spec {
+    /// The files this sweep reads, each with what names it in a message: the spec and its
+    /// base scene file. No output may be one of them ([`crate::record::check_not_input`]).
+    pub fn inputs(&self) -> Vec<(&'static str, &Path)> {
+        let mut inputs = vec![("the spec", self.path.as_path())];
+        if let Some(scene) = &self.scene_file {
+            inputs.push(("the spec's scene", scene.as_path()));
+        }
+        inputs
+    }
+
+    /// A digest of the sweep's normalised content — the motion, the solver, the
+    /// measures, the base scene (the scene file with `[base]` merged in, keys sorted),
+    /// every axis's key and values in order and the zip groups — as 64 hex digits
+    /// (SHA-256). Comments, spacing and the order of the base's keys do not change it;
+    /// any value that changes a row does. The CSV's header carries it, so `--resume` and
+    /// `sweep merge` refuse a file another spec wrote.
+    pub fn digest(&self) -> String {
+        use sha2::Digest;
+        let mut text = format!(
+            "motion {}\nsolver {:?}\noutcomes {:?}\nbase ",
+            self.motion.name(),
+            self.solver,
+            self.outcomes
+        );
+        canonical(&Value::Table(self.base.clone()), &mut text);
+        for axis in &self.axes {
+            text.push_str(&format!("\naxis {:?} ", axis.key));
+            canonical(&Value::Array(axis.values.clone()), &mut text);
+        }
+        for dimension in &self.dimensions {
+            text.push_str(&format!("\ndimension {:?}", dimension.axes));
+        }
+        sha2::Sha256::digest(text.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+
     /// The same sweep with every dimension cut to at most `max` values, evenly picked and
     /// keeping both ends (the report's `--quick` grids, from the same spec).
     pub fn thinned(&self, max: usize) -> Spec {

@@ -28,6 +28,7 @@ pub fn header(spec: &super::Spec, measures: &[&MeasureInfo]) -> String {
             .unwrap_or_default()
     ));
     out.push_str(&format!("# points = {}\n", spec.points));
+    out.push_str(&format!("# spec digest = {}\n", spec.digest()));
     out.push_str(
         "# point: index in the grid (the last axis varies fastest); axis columns: scene keys, in \
          the scene's units (README, scene format); status: ok or failed (then reason says why)\n",
@@ -127,9 +128,98 @@ pub struct SweepFile {
     pub complete_bytes: usize,
 }
 
+/// The first line of every sweep CSV (then the spec's file name).
+const MARK: &str = "# webdyn sweep ";
+
+/// Whether `text` is a sweep CSV that never got its header: 0 bytes, or a start of the
+/// header cut before its column row ended (a full disk, a kill between create and
+/// header). Such a file holds nothing and is treated as empty.
+pub fn is_unstarted(text: &str) -> bool {
+    let ours = text.starts_with(MARK) || MARK.starts_with(text);
+    ours && !text
+        .split_inclusive('\n')
+        .any(|l| l.ends_with('\n') && !l.starts_with('#'))
+}
+
+/// Check a kept row (`line`, of grid point `point`) against the sweep it is said to be
+/// from, whose `header` it follows: as many cells as columns, the axis values of
+/// `point` exactly as the sweep writes them, and a status that is `ok` (no reason) or
+/// `failed` (no measures, a reason). An edited or foreign row is refused.
+///
+/// Without the spec (`sweep merge` given no `--spec`) only the cells and the status are
+/// checked.
+pub fn check_row(
+    spec: Option<&super::Spec>,
+    header: &str,
+    point: usize,
+    line: &str,
+) -> Result<(), String> {
+    let show = || crate::scene::cap_echo(line.trim_end(), 80);
+    let columns = header
+        .lines()
+        .find(|l| !l.starts_with('#'))
+        .map_or(0, |l| cells(l).len());
+    let row = cells(line);
+    if row.len() != columns {
+        return Err(format!(
+            "the row of point {point} has {} cells, the header {columns}: {}",
+            row.len(),
+            show()
+        ));
+    }
+    if let Some(spec) = spec {
+        if point >= spec.points {
+            return Err(format!(
+                "point {point} is outside the spec's grid of {}",
+                spec.points
+            ));
+        }
+        for ((axis, value), cell) in spec.axes.iter().zip(spec.values(point)).zip(&row[1..]) {
+            let expected = one_line(&value_cell(value));
+            if *cell != expected {
+                return Err(format!(
+                    "the row of point {point} has {} = {}, but the spec's point {point} has {expected}: {}",
+                    axis.key,
+                    crate::scene::cap_echo(cell, 40),
+                    show()
+                ));
+            }
+        }
+    }
+    // The status column is the one before the first measure: find it by name.
+    let Some(status) = header
+        .lines()
+        .find(|l| !l.starts_with('#'))
+        .and_then(|l| cells(l).iter().position(|c| c == "status"))
+    else {
+        return Err("the header has no status column".into());
+    };
+    let measures = &row[status + 1..row.len() - 1];
+    let reason = &row[row.len() - 1];
+    let consistent = match row[status].as_str() {
+        "ok" => reason.is_empty(),
+        "failed" => !reason.is_empty() && measures.iter().all(String::is_empty),
+        _ => false,
+    };
+    if !consistent {
+        return Err(format!(
+            "the row of point {point} is neither an ok row (measures, no reason) nor a failed one (a reason, no measures): {}",
+            show()
+        ));
+    }
+    Ok(())
+}
+
+/// Parse a sweep CSV's text (see [`read`]).
+pub fn parse_text(text: &str) -> Result<SweepFile, String> {
+    parse(text)
+}
+
 /// Read a sweep CSV.
 pub fn read(path: &Path) -> io::Result<SweepFile> {
-    let text = std::fs::read_to_string(path)?;
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        io::Error::new(e.kind(), format!("{}: cannot read it: {e}", path.display()))
+    })?;
     parse(&text).map_err(|m| {
         io::Error::new(
             io::ErrorKind::InvalidData,
