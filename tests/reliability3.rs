@@ -864,3 +864,36 @@ fn bad_outputs_exit_2_before_any_work() {
     assert_refused(&o, &["file/o.csv", "cannot write there"]);
     assert_eq!(std::fs::read_to_string(d.join("file")).unwrap(), "x");
 }
+
+/// Defect 18: the echo cap was not applied to list errors (a 100,000-value list of the
+/// wrong length printed 600 kB to stderr). Lists, anchors, zip groups and axis keys are
+/// capped, and every message line has a backstop cap (`cli::MESSAGE_LINE_LIMIT`).
+#[test]
+fn list_errors_are_capped() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let many = vec!["0.1"; 100_000].join(", ");
+    let long_key = "k".repeat(100_000);
+    let cases: Vec<(&str, String, String)> = vec![
+        ("vibrate", "v.toml".into(), format!("motion = \"vibrate\"\n[vibrate]\nstrand_stiffness = [{many}]\n")),
+        ("vibrate", "a.toml".into(), format!("motion = \"vibrate\"\n[vibrate]\nanchors = [[{many}]]\n")),
+        ("web3d", "w.toml".into(), format!("motion = \"web3d\"\n[web3d]\nstrand_stiffness = [{many}]\n")),
+        ("sweep", "z.toml".into(), format!(
+            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\nzip = [[\"whirl.omega\", \"{long_key}\"]]\n[axes]\n\"whirl.omega\" = [5, 6]\n"
+        )),
+        ("sweep", "k.toml".into(), format!(
+            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.{long_key}[x]\" = [5, 6]\n"
+        )),
+    ];
+    for (command, file, text) in cases {
+        std::fs::write(d.join(&file), text).unwrap();
+        let args: Vec<&str> = if command == "sweep" {
+            vec![&file, "--out", "o.csv"]
+        } else {
+            vec!["--scene", &file, "--no-record"]
+        };
+        let o = run_in(d, command, &args);
+        assert_refused(&o, &[&file]);
+        assert!(o.stderr.len() < 3_000, "{command} {file}: {} bytes of stderr", o.stderr.len());
+    }
+}

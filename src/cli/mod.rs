@@ -341,16 +341,29 @@ pub fn parse_args<T: clap::Parser>() -> T {
     }
 }
 
-/// Turn a command's result into its message on stderr and its exit code.
+/// Most characters of one line of an error message ([`finish`]): a backstop behind the
+/// echo cap on user input ([`ECHO_LIMIT`]), well above the longest message the commands
+/// write (a work estimate, ≈ 600 characters).
+pub const MESSAGE_LINE_LIMIT: usize = 10 * ECHO_LIMIT;
+
+/// Turn a command's result into its message on stderr and its exit code. Every line is
+/// capped at [`MESSAGE_LINE_LIMIT`] characters, whatever input a message echoes.
 pub fn finish(program: &str, result: Result<(), CliError>) -> ExitCode {
+    let capped = |message: &str| {
+        message
+            .lines()
+            .map(|line| cap_echo(line, MESSAGE_LINE_LIMIT))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::BadInput(message)) => {
-            eprintln!("{program}: error: {message}");
+            eprintln!("{program}: error: {}", capped(&message));
             ExitCode::from(2)
         }
         Err(CliError::RunFailed(message)) => {
-            eprintln!("{program}: run failed: {message}");
+            eprintln!("{program}: run failed: {}", capped(&message));
             ExitCode::from(1)
         }
     }

@@ -1,7 +1,7 @@
 //! Webs of strands in scene files, shared by the motions that have them (vibrate, web3d):
 //! the kind of web, the strand count of a regular web, anchors and per-strand stiffness.
 
-use super::SceneError;
+use super::{ECHO_LIMIT, SceneError, cap_echo};
 use super::check::Checker;
 use serde::Deserialize;
 
@@ -62,13 +62,19 @@ pub(super) fn anchor_list<const D: usize>(
         let Ok(point) = <[f64; D]>::try_from(p.as_slice()) else {
             return Err(c.error(
                 key,
-                format!("anchor {j} = {p:?}: expected {D} finite numbers [{names}] in m"),
+                format!(
+                    "anchor {j} = {}: expected {D} finite numbers [{names}] in m",
+                    cap_echo(&format!("{p:?}"), ECHO_LIMIT)
+                ),
             ));
         };
         if !point.iter().all(|v| v.is_finite()) {
             return Err(c.error(
                 key,
-                format!("anchor {j} = {p:?}: expected {D} finite numbers [{names}] in m"),
+                format!(
+                    "anchor {j} = {}: expected {D} finite numbers [{names}] in m",
+                    cap_echo(&format!("{p:?}"), ECHO_LIMIT)
+                ),
             ));
         }
         // Every strand must be taut with the spider at the centre of the web (§2.3).
@@ -100,7 +106,11 @@ pub(super) fn stiffness_list(
         }
         Some(list) => Err(c.error(
             key,
-            format!("expected {count} finite numbers in (0, ∞) N/m, one per strand; got {list:?}"),
+            format!(
+                "expected {count} finite numbers in (0, ∞) N/m, one per strand; got {} ({} numbers)",
+                cap_echo(&format!("{list:?}"), ECHO_LIMIT),
+                list.len()
+            ),
         )),
     }
 }

@@ -328,14 +328,20 @@ fn dimensions(
                 return Err(error(
                     path,
                     "zip",
-                    format!("\"{key}\" is not one of the [axes]"),
+                    format!(
+                        "\"{}\" is not one of the [axes]",
+                        crate::scene::cap_echo(key, crate::scene::ECHO_LIMIT)
+                    ),
                 ));
             };
             if group_of[i].is_some() {
                 return Err(error(
                     path,
                     "zip",
-                    format!("\"{key}\" is in two zip groups"),
+                    format!(
+                        "\"{}\" is in two zip groups",
+                        crate::scene::cap_echo(key, crate::scene::ECHO_LIMIT)
+                    ),
                 ));
             }
             group_of[i] = Some(g);
@@ -350,7 +356,9 @@ fn dimensions(
                 path,
                 "zip",
                 format!(
-                    "the axes {group:?} have different lengths {lengths:?}; zipped axes move together and must be equally long"
+                    "the axes {} have different lengths {}; zipped axes move together and must be equally long",
+                    crate::scene::cap_echo(&format!("{group:?}"), crate::scene::ECHO_LIMIT),
+                    crate::scene::cap_echo(&format!("{lengths:?}"), crate::scene::ECHO_LIMIT)
                 ),
             ));
         }
