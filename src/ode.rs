@@ -100,7 +100,8 @@ pub enum OdeEnd<const N: usize> {
     Completed,
     /// An event handler stopped the run at time `t` in state `y`.
     Stopped { t: f64, y: State<N> },
-    /// The state stopped being finite at (or just before) time `t`.
+    /// The state stopped being finite in the step after time `t`, the last time it was
+    /// finite (the samples up to `t` are kept, so a message names the time they reach).
     NonFinite { t: f64 },
     /// The solver gave up (step size underflow, too many steps) at time `t`.
     SolverFailed { t: f64, message: String },
@@ -117,7 +118,7 @@ impl<const N: usize> OdeEnd<N> {
             OdeEnd::Completed | OdeEnd::Stopped { .. } => RunEnd::Completed,
             OdeEnd::NonFinite { t } => RunEnd::Failed {
                 t: *t,
-                reason: "the state became non-finite".into(),
+                reason: "the state became non-finite in the solver's next step".into(),
             },
             OdeEnd::SolverFailed { t, message } => RunEnd::Failed {
                 t: *t,
@@ -621,8 +622,11 @@ where
         h = (h * scale).min(h_max);
 
         if !y_curr.iter().all(|v| v.is_finite()) {
-            // Keep what was valid: samples before the step that went non-finite.
-            return Some(OdeEnd::NonFinite { t: t_curr });
+            // Keep what was valid: samples before the step that went non-finite. Its end
+            // t_curr may lie far past the last sample (one huge step from t = 0 once
+            // reported t = 0.3 s with only the t = 0 sample written), so the end is the
+            // step's start, the last finite state.
+            return Some(OdeEnd::NonFinite { t: t_prev });
         }
         if crate::interrupt::requested() {
             // Stop before using this step: its samples and events are not located yet,

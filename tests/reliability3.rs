@@ -875,15 +875,35 @@ fn list_errors_are_capped() {
     let many = vec!["0.1"; 100_000].join(", ");
     let long_key = "k".repeat(100_000);
     let cases: Vec<(&str, String, String)> = vec![
-        ("vibrate", "v.toml".into(), format!("motion = \"vibrate\"\n[vibrate]\nstrand_stiffness = [{many}]\n")),
-        ("vibrate", "a.toml".into(), format!("motion = \"vibrate\"\n[vibrate]\nanchors = [[{many}]]\n")),
-        ("web3d", "w.toml".into(), format!("motion = \"web3d\"\n[web3d]\nstrand_stiffness = [{many}]\n")),
-        ("sweep", "z.toml".into(), format!(
-            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\nzip = [[\"whirl.omega\", \"{long_key}\"]]\n[axes]\n\"whirl.omega\" = [5, 6]\n"
-        )),
-        ("sweep", "k.toml".into(), format!(
-            "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.{long_key}[x]\" = [5, 6]\n"
-        )),
+        (
+            "vibrate",
+            "v.toml".into(),
+            format!("motion = \"vibrate\"\n[vibrate]\nstrand_stiffness = [{many}]\n"),
+        ),
+        (
+            "vibrate",
+            "a.toml".into(),
+            format!("motion = \"vibrate\"\n[vibrate]\nanchors = [[{many}]]\n"),
+        ),
+        (
+            "web3d",
+            "w.toml".into(),
+            format!("motion = \"web3d\"\n[web3d]\nstrand_stiffness = [{many}]\n"),
+        ),
+        (
+            "sweep",
+            "z.toml".into(),
+            format!(
+                "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\nzip = [[\"whirl.omega\", \"{long_key}\"]]\n[axes]\n\"whirl.omega\" = [5, 6]\n"
+            ),
+        ),
+        (
+            "sweep",
+            "k.toml".into(),
+            format!(
+                "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[axes]\n\"whirl.{long_key}[x]\" = [5, 6]\n"
+            ),
+        ),
     ];
     for (command, file, text) in cases {
         std::fs::write(d.join(&file), text).unwrap();
@@ -894,6 +914,76 @@ fn list_errors_are_capped() {
         };
         let o = run_in(d, command, &args);
         assert_refused(&o, &[&file]);
-        assert!(o.stderr.len() < 3_000, "{command} {file}: {} bytes of stderr", o.stderr.len());
+        assert!(
+            o.stderr.len() < 3_000,
+            "{command} {file}: {} bytes of stderr",
+            o.stderr.len()
+        );
     }
+}
+
+/// Defect 20: a non-finite failure reported `t = 0.300000 s` when only the t = 0 sample
+/// was written (the ODE named the end of the step that went non-finite, one step from
+/// 0 to 0.3 s). It now names the last finite time, and the message says which samples
+/// were written; the CSV ends there.
+#[test]
+fn a_non_finite_failure_names_the_time_the_samples_reach() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("n.toml"),
+        "[run]\nt_end = 0.3\n[vibrate]\nnatural_length = 1e308\n",
+    )
+    .unwrap();
+    let o = run_in(
+        d,
+        "vibrate",
+        &[
+            "--scene",
+            "n.toml",
+            "--solver",
+            "ode",
+            "--no-record",
+            "--csv",
+            "n.csv",
+        ],
+    );
+    let text = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    let csv = std::fs::read_to_string(d.join("n.csv")).unwrap();
+    let last = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse::<f64>()
+        .unwrap();
+    assert_eq!(csv.lines().count(), 2, "{csv}");
+    assert!(
+        text.contains(&format!("stopped at t = {last:.6} s")),
+        "last sample at {last}: {text}"
+    );
+    assert!(
+        text.contains(&format!("the one sample, at t = {last:.6} s, was written")),
+        "{text}"
+    );
+    // The engine's failure: no finite sample.
+    let o = run_in(
+        d,
+        "vibrate",
+        &[
+            "--scene",
+            "n.toml",
+            "--solver",
+            "engine",
+            "--no-record",
+            "--csv",
+            "e.csv",
+        ],
+    );
+    let text = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("none was written"), "{text}");
 }

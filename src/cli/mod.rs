@@ -416,10 +416,26 @@ fn report_recordings(
 /// After the outputs are written: a failed run is exit code 1.
 pub fn failure<S: Sample>(trajectory: &Trajectory<S>) -> Result<(), CliError> {
     match &trajectory.end {
-        crate::trajectory::RunEnd::Failed { t, reason } => Err(CliError::RunFailed(format!(
-            "{} solver stopped at t = {t:.6} s: {reason}; the samples before it were written",
-            trajectory.solver
-        ))),
+        crate::trajectory::RunEnd::Failed { t, reason } => {
+            // Say what was written: the samples may end before `t` (a sample grid coarser
+            // than the solver's steps), or there may be none.
+            let written = match (trajectory.samples.len(), trajectory.samples.last()) {
+                (1, Some(last)) => {
+                    format!("the one sample, at t = {:.6} s, was written", last.time())
+                }
+                (n, Some(last)) => {
+                    format!(
+                        "the {n} samples up to t = {:.6} s were written",
+                        last.time()
+                    )
+                }
+                (_, None) => "no sample was finite, none was written".to_string(),
+            };
+            Err(CliError::RunFailed(format!(
+                "{} solver stopped at t = {t:.6} s: {reason}; {written}",
+                trajectory.solver
+            )))
+        }
         _ => Ok(()),
     }
 }

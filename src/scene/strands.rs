@@ -1,8 +1,8 @@
 //! Webs of strands in scene files, shared by the motions that have them (vibrate, web3d):
 //! the kind of web, the strand count of a regular web, anchors and per-strand stiffness.
 
-use super::{ECHO_LIMIT, SceneError, cap_echo};
 use super::check::Checker;
+use super::{ECHO_LIMIT, SceneError, cap_echo};
 use serde::Deserialize;
 
 /// The kind of web of a vibrate scene (`[vibrate] web`).
