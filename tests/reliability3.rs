@@ -261,7 +261,7 @@ fn force_keeps_the_old_table_until_the_first_new_row() {
     let out = run_in(d, "sweep", &["small.toml", "--out", "out.csv"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let old = std::fs::read(d.join("out.csv")).unwrap();
-    let mut child = Command::new(exe("sweep"))
+    let child = Command::new(exe("sweep"))
         .args(["long.toml", "--out", "out.csv", "--force", "--threads", "1"])
         .current_dir(d)
         .stderr(Stdio::piped())
@@ -986,4 +986,73 @@ fn a_non_finite_failure_names_the_time_the_samples_reach() {
     let text = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{text}");
     assert!(text.contains("none was written"), "{text}");
+}
+
+/// Run `name` in `dir` with stdout piped: (exit code, stdout bytes, stderr).
+fn run_piped(dir: &Path, name: &str, args: &[&str]) -> (Option<i32>, Vec<u8>, String) {
+    let o = Command::new(exe(name))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        o.stdout,
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// Defect 17: `--csv /dev/stdout` (also `--rrd`, `--mcap`, `sweep merge`) failed with
+/// "cannot write there" when stdout is a pipe (the link `/proc/self/fd/1 → pipe:[N]` was
+/// followed as a path). Writing to stdout works, as `/dev/stdout` and as `-`; stdout then
+/// holds only that output (the summary goes to stderr).
+#[test]
+fn outputs_can_be_written_to_a_pipe_on_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = ["--t-end", "0.1", "--solver", "ode"];
+    let (code, _, text) = run_piped(
+        d,
+        "whirl",
+        &[&base[..], &["--csv", "file.csv", "--no-record"]].concat(),
+    );
+    assert_eq!(code, Some(0), "{text}");
+    let file = std::fs::read(d.join("file.csv")).unwrap();
+    for target in ["-", "/dev/stdout"] {
+        let (code, stdout, text) = run_piped(
+            d,
+            "whirl",
+            &[&base[..], &["--csv", target, "--no-record"]].concat(),
+        );
+        assert_eq!(code, Some(0), "--csv {target}: {text}");
+        assert_eq!(stdout, file, "--csv {target}: stdout is the CSV alone");
+        let (code, stdout, text) = run_piped(
+            d,
+            "whirl",
+            &[&base[..], &["--mcap", target, "--rrd", "r.rrd"]].concat(),
+        );
+        assert_eq!(code, Some(0), "--mcap {target}: {text}");
+        assert_eq!(&stdout[..8], b"\x89MCAP0\r\n", "--mcap {target}");
+        let (code, stdout, text) = run_piped(
+            d,
+            "whirl",
+            &[&base[..], &["--rrd", target, "--mcap", "m.mcap"]].concat(),
+        );
+        assert_eq!(code, Some(0), "--rrd {target}: {text}");
+        assert_eq!(&stdout[..4], b"RRF2", "--rrd {target}");
+    }
+    sweep_spec(d, "s.toml", None, 6.0);
+    let o = run_in(d, "sweep", &["s.toml", "--out", "a.csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = std::fs::read(d.join("a.csv")).unwrap();
+    for target in ["-", "/dev/stdout"] {
+        let (code, stdout, text) = run_piped(d, "sweep", &["merge", target, "a.csv"]);
+        assert_eq!(code, Some(0), "merge {target}: {text}");
+        assert_eq!(stdout, table, "merge {target}");
+        let (code, stdout, text) = run_piped(d, "sweep", &["s.toml", "--out", target]);
+        assert_eq!(code, Some(0), "sweep --out {target}: {text}");
+        assert_eq!(stdout, table, "sweep --out {target}");
+    }
+    assert!(!d.join("-").exists());
 }

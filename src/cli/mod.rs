@@ -157,6 +157,9 @@ impl CommonArgs {
         outputs.extend(options.rrd.iter().map(|p| ("--rrd", p.clone())));
         outputs.extend(options.mcap.iter().map(|p| ("--mcap", p.clone())));
         check_distinct(&outputs)?;
+        if outputs.iter().any(|(_, p)| record::is_stdout(p)) {
+            OUTPUT_ON_STDOUT.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
         if let Some(scene) = &self.scene {
             for (flag, path) in &outputs {
                 record::check_not_input(flag, path, &[("--scene", scene)])
@@ -379,10 +382,19 @@ pub(crate) fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
     })
 }
 
-/// Print to stdout, ignoring a closed pipe (`whirl | head` must not panic or lose files).
+/// Set when an output is standard output (`--csv -`): the summary then goes to stderr, so
+/// stdout holds only that output.
+static OUTPUT_ON_STDOUT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Print to stdout — or to stderr when an output goes to stdout — ignoring a closed pipe
+/// (`whirl | head` must not panic or lose files).
 pub fn say(text: &str) {
     use std::io::Write;
-    let _ = std::io::stdout().write_all(text.as_bytes());
+    if OUTPUT_ON_STDOUT.load(std::sync::atomic::Ordering::Relaxed) {
+        let _ = std::io::stderr().write_all(text.as_bytes());
+    } else {
+        let _ = std::io::stdout().write_all(text.as_bytes());
+    }
 }
 
 /// Write the CSV if asked for.

@@ -24,9 +24,31 @@ pub struct AtomicFile {
 /// Most symlinks followed when resolving a target (the kernel's own limit, `MAXSYMLINKS`).
 const MAX_SYMLINKS: usize = 40;
 
+/// The path `-` names standard output, as for most command-line tools: `/dev/stdout`.
+pub fn stdout_alias(path: &Path) -> &Path {
+    if path == Path::new("-") {
+        Path::new("/dev/stdout")
+    } else {
+        path
+    }
+}
+
+/// Whether `path` (`-` included) is this process's standard output.
+pub fn is_stdout(path: &Path) -> bool {
+    let path = stdout_alias(path);
+    path == Path::new("/dev/stdout") || same_file(path, Path::new("/dev/stdout"))
+}
+
 /// The path a write to `target` lands on: `target` with its symlinks followed (a dangling
-/// link gives the path it points to, which the write then creates).
+/// link gives the path it points to, which the write then creates). `-` is standard
+/// output. A path that leads to a device, FIFO or socket is kept as given: `/dev/stdout`
+/// on a pipe is a link to `/proc/self/fd/1`, itself a link to `pipe:[N]`, which is no
+/// path, though opening `/dev/stdout` reaches the pipe.
 pub fn resolve_target(target: &Path) -> io::Result<PathBuf> {
+    let target = stdout_alias(target);
+    if fs::metadata(target).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        return Ok(target.to_path_buf());
+    }
     let mut path = target.to_path_buf();
     for _ in 0..MAX_SYMLINKS {
         match fs::symlink_metadata(&path) {
@@ -127,6 +149,12 @@ impl AtomicFile {
             writer: Some(BufWriter::new(file)),
             direct: false,
         })
+    }
+
+    /// Whether this writes straight to a device or FIFO (see the type's docs): no
+    /// temporary file, and perhaps no seeking (a pipe).
+    pub fn is_direct(&self) -> bool {
+        self.direct
     }
 
     /// The writer for the content.

@@ -97,24 +97,39 @@ pub fn write_following<S: Sample>(
         },
     };
     let mut file = AtomicFile::create(path).map_err(io_error)?;
-    {
-        let writer = WriteOptions::new()
-            .compression(Some(Compression::Zstd))
-            // Level 1, not zstd's default 3: measured on the default whirl command's
-            // 17.6 MB of messages, level 3 took 26 ms, level 1 19 ms, for a file 2 %
-            // larger (1 MiB chunks, the crate's default).
-            .compression_level(ZSTD_LEVEL)
-            // Single-threaded: identical bytes on every machine, and no extra threads on
-            // a shared one.
-            .compression_threads(0)
-            .profile("")
-            .create(file.writer())
-            .map_err(mcap_error)?;
-        let mut out = McapOut::new(writer);
-        out.write_run(run, log_hz).map_err(mcap_error)?;
-        out.writer.finish().map_err(mcap_error)?;
+    let options = WriteOptions::new()
+        .compression(Some(Compression::Zstd))
+        // Level 1, not zstd's default 3: measured on the default whirl command's
+        // 17.6 MB of messages, level 3 took 26 ms, level 1 19 ms, for a file 2 %
+        // larger (1 MiB chunks, the crate's default).
+        .compression_level(ZSTD_LEVEL)
+        // Single-threaded: identical bytes on every machine, and no extra threads on
+        // a shared one.
+        .compression_threads(0)
+        .profile("");
+    // A pipe (`--mcap -`) cannot seek: the writer then keeps each chunk in memory until
+    // it is complete instead of seeking back to its header.
+    let seekable = !file.is_direct() || file.writer().stream_position().is_ok();
+    if seekable {
+        write_mcap(options, file.writer(), run, log_hz).map_err(mcap_error)?;
+    } else {
+        let stream = ::mcap::write::NoSeek::new(file.writer());
+        write_mcap(options.disable_seeking(true), stream, run, log_hz).map_err(mcap_error)?;
     }
     file.commit().map_err(io_error)
+}
+
+/// Write the MCAP of `run` to `w` with `options`.
+fn write_mcap<S: Sample, W: Write + Seek>(
+    options: WriteOptions,
+    w: W,
+    run: &FollowedRun<S>,
+    log_hz: f64,
+) -> Result<(), ::mcap::McapError> {
+    let mut out = McapOut::new(options.create(w)?);
+    out.write_run(run, log_hz)?;
+    out.writer.finish()?;
+    Ok(())
 }
 
 /// zstd level of the chunks (see [`write`]).

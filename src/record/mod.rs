@@ -23,8 +23,8 @@ pub mod track;
 pub mod view;
 
 pub use atomic::{
-    AtomicFile, check_not_input, check_writable, is_special_file, remove_stale_partials,
-    resolve_target, same_file, same_file_handle, write_atomic,
+    AtomicFile, check_not_input, check_writable, is_special_file, is_stdout, remove_stale_partials,
+    resolve_target, same_file, same_file_handle, stdout_alias, write_atomic,
 };
 pub use error::RecordError;
 pub use layout::{Plot, PlotLine, plots, series_names, series_values};

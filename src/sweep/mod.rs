@@ -511,17 +511,11 @@ fn open_output(
     };
     let target =
         crate::record::resolve_target(out).map_err(|e| bad(format!("cannot write there: {e}")))?;
-    // A device or FIFO (`--out /dev/null`) is written to directly: nothing to lock, resume
-    // or replace.
+    // A device or FIFO (`--out /dev/null`, `--out -` for stdout) is written to directly:
+    // nothing to lock, resume or replace, and no finished table to protect.
     if crate::record::is_special_file(&target) {
-        match existing {
-            Existing::Refuse => {
-                return Err(bad(
-                    "exists; run with --resume to continue it, or --force to start it again".into(),
-                ));
-            }
-            Existing::Resume => return Err(bad("cannot resume: not a regular file".into())),
-            Existing::Replace => {}
+        if existing == Existing::Resume {
+            return Err(bad("cannot resume: not a regular file".into()));
         }
         let mut file = std::fs::OpenOptions::new()
             .write(true)
