@@ -1056,3 +1056,30 @@ fn outputs_can_be_written_to_a_pipe_on_stdout() {
     }
     assert!(!d.join("-").exists());
 }
+
+/// Defect 11: `sweep --threads 65535` on a small grid ran for minutes with memory growing
+/// (65,535 threads started). The thread count is bounded by the points and the cores,
+/// with a note; the rows are the same.
+#[test]
+fn the_thread_count_is_bounded_by_points_and_cores() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    sweep_spec(d, "s.toml", None, 6.0);
+    let o = run_in(d, "sweep", &["s.toml", "--out", "a.csv", "--threads", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut child = Command::new(exe("sweep"))
+        .args(["s.toml", "--out", "b.csv", "--threads", "65535"])
+        .current_dir(d)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let code = wait_bounded(&mut child, std::time::Duration::from_secs(10));
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut text).unwrap();
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("--threads 65535: running"), "{text}");
+    assert_eq!(
+        std::fs::read(d.join("a.csv")).unwrap(),
+        std::fs::read(d.join("b.csv")).unwrap()
+    );
+}

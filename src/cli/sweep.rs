@@ -46,7 +46,7 @@ pub struct RunArgs {
     /// Run only the I-th of N deterministic slices of the grid (0-based), for a cluster.
     #[arg(long, value_name = "I/N", value_parser = |s: &str| Shard::parse(s))]
     pub shard: Option<Shard>,
-    /// Worker threads [default: all cores].
+    /// Worker threads [default: all cores; at most 4 per core and one per point to run].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
 }

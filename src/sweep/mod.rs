@@ -89,6 +89,10 @@ impl Shard {
     }
 }
 
+/// Most worker threads per core a sweep starts (`--threads` beyond is cut, as it is to the
+/// points left to run).
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
 /// What to do with an output file that exists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Existing {
@@ -352,10 +356,22 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
     let next = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
+    // Bounded by the points left and the cores: `--threads 65535` on a small grid once
+    // started 65,535 threads, minutes of start-up with memory growing, for no speed.
+    // Up to MAX_THREADS_PER_CORE per core are allowed (oversubscribing on purpose).
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = (MAX_THREADS_PER_CORE * cores).min(todo.len()).max(1);
     let threads = options
         .threads
         .unwrap_or_else(rayon::current_num_threads)
-        .max(1);
+        .clamp(1, most);
+    if let Some(asked) = options.threads.filter(|&n| n > threads) {
+        eprintln!(
+            "sweep: --threads {asked}: running {threads} ({cores} cores, at most \
+             {MAX_THREADS_PER_CORE} threads each; {} points to run)",
+            todo.len()
+        );
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
