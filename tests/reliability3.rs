@@ -1083,3 +1083,60 @@ fn the_thread_count_is_bounded_by_points_and_cores() {
         std::fs::read(d.join("b.csv")).unwrap()
     );
 }
+
+/// Defect 10: `web3d` had no work estimate (`--strings 100000 --t-end 1` accepted, which
+/// `vibrate` refuses as ≈ 1.6e2 days), and damping was outside every motion's work check
+/// (`shake` with damping = 1e6 N·s/m would take hours for 20 s: its decay rate c/m bounds
+/// the explicit solver's steps). Both are refused up front with their cost.
+#[test]
+fn web3d_strands_and_strong_damping_are_in_the_work_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("d.toml"),
+        "motion = \"shake\"\n[run]\nt_end = 20.0\n[shake]\ndamping = 1e6\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("w.toml"),
+        "motion = \"web3d\"\n[run]\nt_end = 2.0\n[web3d]\ndamping = 1e6\n",
+    )
+    .unwrap();
+    for (command, args, needles) in [
+        (
+            "shake",
+            vec!["--scene", "d.toml", "--solver", "ode"],
+            vec!["d.toml", "damping", "c/m"],
+        ),
+        (
+            "web3d",
+            vec!["--scene", "w.toml", "--solver", "ode"],
+            vec!["w.toml", "damping", "c/m"],
+        ),
+        (
+            "web3d",
+            vec!["--strings", "100000", "--t-end", "1", "--solver", "ode"],
+            vec!["100000 strands", "days"],
+        ),
+    ] {
+        let mut all = args.clone();
+        all.push("--no-record");
+        let mut child = Command::new(exe(command))
+            .args(&all)
+            .current_dir(d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let code = wait_bounded(&mut child, std::time::Duration::from_secs(20));
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut text).unwrap();
+        assert_eq!(code, Some(2), "{command} {args:?}: {text}");
+        for needle in needles {
+            assert!(
+                text.contains(needle),
+                "{command} {args:?}: lacks {needle:?}: {text}"
+            );
+        }
+    }
+}

@@ -56,6 +56,13 @@ pub struct ShakeParams {
 }
 
 impl ShakeParams {
+    /// The viscous damping's decay rate c/m, 1/s (eq. (9) with −c ẋ): an explicit ODE
+    /// solver's steps are bounded by it as by a frequency (stability along the negative
+    /// real axis), so a large c makes a run as long as a fast frequency would.
+    pub fn damping_rate(&self) -> f64 {
+        self.damping / self.mass
+    }
+
     /// The paper's parameters (eqs. 25–27) with Figure 2's postures and the pumping strategy.
     pub fn paper() -> Self {
         use super::paper;

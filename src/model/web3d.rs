@@ -136,6 +136,12 @@ impl Web3dLinear {
 }
 
 impl Web3dParams {
+    /// The viscous damping's decay rate c/m, 1/s (m dV/dt = … − c V): it bounds an explicit
+    /// ODE solver's steps as a frequency does ([`super::shake::ShakeParams::damping_rate`]).
+    pub fn damping_rate(&self) -> f64 {
+        self.damping / self.mass
+    }
+
     /// Upper bound on the scene's angular frequencies, rad/s: the strands' √(Σk/m)
     /// ([`super::strand_frequency_bound`]), or gravity's pendulum rate √(|g|/ℓ₀) over the
     /// strands' natural length if that is faster — a few rad/s at 9.81 m/s², but the rate

@@ -67,6 +67,12 @@ pub trait Motion: View<Self::Sample> + Sized + Sync {
     /// What the first integral of [`Motion::first_integral_drift`] is, with its unit.
     const FIRST_INTEGRAL: &'static str;
 
+    /// The decay rate of the scene's viscous damping, c/m in 1/s, if it has damping: the
+    /// ODE solver's steps are bounded by it as by a frequency ([`check_work`]).
+    fn damping_rate(&self) -> Option<f64> {
+        None
+    }
+
     /// The fastest angular frequency of the scene's linear motion, rad/s, if the model
     /// gives one: what the engine's step must resolve ([`check_work`]).
     fn fastest_frequency(&self) -> Option<f64> {
@@ -222,6 +228,12 @@ pub struct EventWork {
     pub omega: f64,
     /// The scene keys and flags that set the strand count, for the message.
     pub keys: &'static str,
+    /// What to do instead, for the message.
+    pub remedy: &'static str,
+    /// Measured time of one strand-force evaluation, s, on this motion's ODE (with its
+    /// share of the step's and the event's other work): [`STRAND_EVALUATION_SECONDS`] for
+    /// `vibrate`'s webs. The limits are on the time this gives.
+    pub evaluation_seconds: f64,
 }
 
 /// Measured per strand event: the restart begins at the run's first step (tens of ns at
@@ -238,9 +250,11 @@ pub const MAX_STRAND_EVALUATIONS: f64 = 1e12;
 /// minute at 3.6 ns each.
 pub const WARN_STRAND_EVALUATIONS: f64 = 1e10;
 
-/// Time of one strand-force evaluation, s, measured at 1000 strands (10.0 s for 2.77·10⁹):
-/// only to put the estimate in words.
-const STRAND_EVALUATION_SECONDS: f64 = 3.6e-9;
+/// Time of one strand-force evaluation in `vibrate`'s strand webs, s, measured at 1000
+/// strands (10.0 s for 2.77·10⁹). [`MAX_STRAND_EVALUATIONS`] and
+/// [`WARN_STRAND_EVALUATIONS`] are counts at this cost; a motion whose evaluations cost
+/// more ([`EventWork::evaluation_seconds`]) gets proportionally fewer.
+pub const STRAND_EVALUATION_SECONDS: f64 = 3.6e-9;
 
 impl EventWork {
     /// Events of a run of `t_end`, s: at most two per strand (slack, taut again) per
@@ -304,6 +318,8 @@ fn check_event_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Optio
     };
     let t_end = scene.run_settings().t_end;
     let evaluations = work.evaluations(t_end);
+    // The limits are times: counts at vibrate's cost per evaluation.
+    let equivalent = evaluations * work.evaluation_seconds / STRAND_EVALUATION_SECONDS;
     let cost = format!(
         "{} strands ({}) over run.t_end = {t_end} s: about {:.1e} slack/taut events (two \
          per strand per period of ω = {:.4e} rad/s), each an exact restart of the ODE \
@@ -313,16 +329,16 @@ fn check_event_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Optio
         work.keys,
         work.events(t_end),
         work.omega,
-        duration_words(evaluations * STRAND_EVALUATION_SECONDS),
+        duration_words(evaluations * work.evaluation_seconds),
     );
-    let remedy = "use fewer strands, a shorter t_end, --solver engine, or --strings inf (the \
-                  continuum limit of many strands)";
-    if evaluations.is_nan() || evaluations > MAX_STRAND_EVALUATIONS {
+    let remedy = work.remedy;
+    if equivalent.is_nan() || equivalent > MAX_STRAND_EVALUATIONS {
         return Err(format!(
-            "{cost}; at most {MAX_STRAND_EVALUATIONS:e} (≈ an hour): {remedy}"
+            "{cost}; at most ≈ an hour ({MAX_STRAND_EVALUATIONS:e} evaluations at {:.1} ns): {remedy}",
+            STRAND_EVALUATION_SECONDS * 1e9
         ));
     }
-    if evaluations > WARN_STRAND_EVALUATIONS {
+    if equivalent > WARN_STRAND_EVALUATIONS {
         return Ok(Some(format!(
             "warning: the ODE will be slow: {cost}; {remedy}"
         )));
@@ -356,6 +372,23 @@ fn check_steps<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<Str
                 "run.t_end = {} s spans {periods:.3e} periods of the fastest frequency \
                  ω = {w:.4e} rad/s; at most {MAX_PERIODS:e} (the ODE solver would not finish): \
                  shorten t_end or check the parameters",
+                run.t_end
+            ));
+        }
+    }
+    // A damping rate λ = c/m bounds the explicit solver's steps as ω does (its stability
+    // interval on the negative real axis is a few units of h·λ): `shake` with damping =
+    // 1e6 N·s/m (λ = 1e9 /s) took 9.8 s per 0.01 s of run, ≈ 5 hours for 20 s.
+    if let Some(rate) = scene.damping_rate().filter(|r| *r > 0.0)
+        && solvers.runs_ode()
+    {
+        let periods = rate * run.t_end / std::f64::consts::TAU;
+        if periods.is_nan() || periods > MAX_PERIODS {
+            return Err(format!(
+                "the damping's decay rate c/m = {rate:.4e} 1/s over run.t_end = {} s is \
+                 {periods:.3e} time constants / 2π; at most {MAX_PERIODS:e} (the ODE solver's \
+                 steps shrink to ≈ 1/rate and it would not finish): lower the damping or \
+                 shorten t_end",
                 run.t_end
             ));
         }

@@ -159,6 +159,9 @@ impl Motion for ShakeScene {
     fn fastest_frequency(&self) -> Option<f64> {
         Some(self.params.fastest_frequency())
     }
+    fn damping_rate(&self) -> Option<f64> {
+        Some(self.params.damping_rate())
+    }
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<ShakeSample> {
         shake::solve_outcome(&self.params, &self.initial, self.run.t_end, settings)
     }

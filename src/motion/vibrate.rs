@@ -137,6 +137,9 @@ impl Motion for VibrateScene {
                 strands: web.strand_count(),
                 omega: web.fastest_frequency(),
                 keys: "vibrate.strings or --strings, or vibrate.anchors",
+                remedy: "use fewer strands, a shorter t_end, --solver engine, or --strings inf \
+                         (the continuum limit of many strands)",
+                evaluation_seconds: super::STRAND_EVALUATION_SECONDS,
             }),
             Web::Continuum(_) => None,
         }

@@ -17,6 +17,13 @@ use crate::trajectory::{Trajectory, Web3dSample};
 use std::fmt::Write;
 use std::path::Path;
 
+/// Time per estimated strand-force evaluation of the 3D web's ODE, s: measured 1.25 s
+/// for `web3d --strings 100 --t-end 0.2 --solver ode` (estimate 2.4·10⁷ evaluations, so
+/// 5·10⁻⁸ s each) and 10.3 s at 300 strands (3.8·10⁸, 2.7·10⁻⁸ s): the larger, so the
+/// estimate stays an upper one. Fourteen times vibrate's: the 3D state, the legs' posture
+/// and the turning events add to every step.
+const WEB3D_EVALUATION_SECONDS: f64 = 5e-8;
+
 impl Motion for Web3dScene {
     type Sample = Web3dSample;
     const COMMAND: &'static str = "web3d";
@@ -118,6 +125,21 @@ impl Motion for Web3dScene {
     }
     fn fastest_frequency(&self) -> Option<f64> {
         Some(self.params.fastest_frequency())
+    }
+    fn damping_rate(&self) -> Option<f64> {
+        Some(self.params.damping_rate())
+    }
+    /// Every strand's slack/taut transition is an exact event, as in `vibrate`'s strand
+    /// webs: the same estimate of the ODE's work (`vibrate --strings 100000 --t-end 1` was
+    /// refused as ≈ 1.6e2 days, `web3d` the same accepted).
+    fn ode_event_work(&self) -> Option<super::EventWork> {
+        Some(super::EventWork {
+            strands: self.params.strand_count(),
+            omega: self.params.fastest_frequency(),
+            keys: "web3d.strings or --strings, or web3d.anchors",
+            remedy: "use fewer strands, a shorter t_end or --solver engine",
+            evaluation_seconds: WEB3D_EVALUATION_SECONDS,
+        })
     }
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<Web3dSample> {
         web3d::solve_outcome(&self.params, &self.initial, self.run.t_end, settings)
