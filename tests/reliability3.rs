@@ -1140,3 +1140,96 @@ fn web3d_strands_and_strong_damping_are_in_the_work_check() {
         }
     }
 }
+
+/// Defect 12: huge work ran with no estimate, and a sweep off a terminal said nothing
+/// until its end. The engine's step limit now scales with the strands (`vibrate
+/// --strings 1000 --t-end 250000 --solver engine`, ≈ 22 h, was accepted); a grid beyond
+/// 10⁷ points is refused with its size unless `--large`; and a sweep whose stderr is not
+/// a terminal writes a progress line every 10 s.
+#[test]
+fn huge_work_is_estimated_and_refused_and_long_sweeps_report_progress() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("big.toml"),
+        "motion = \"whirl\"\noutcomes = [\"z_max_m\"]\n[base.run]\nt_end = 0.1\n[axes]\n\
+         \"whirl.omega\" = { from = 5, to = 13, n = 4000 }\n\"whirl.leg_length\" = { from = 0.04, to = 0.06, n = 3000 }\n",
+    )
+    .unwrap();
+    for (command, args, needles) in [
+        (
+            "vibrate",
+            vec![
+                "--strings",
+                "1000",
+                "--t-end",
+                "250000",
+                "--sample-dt",
+                "0.1",
+                "--solver",
+                "engine",
+                "--no-record",
+            ],
+            vec!["1000 strands", "engine steps"],
+        ),
+        (
+            "sweep",
+            vec!["big.toml", "--out", "big.csv"],
+            vec!["12000000 points", "--large", "bytes"],
+        ),
+    ] {
+        let mut child = Command::new(exe(command))
+            .args(&args)
+            .current_dir(d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let code = wait_bounded(&mut child, std::time::Duration::from_secs(20));
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut text).unwrap();
+        assert_eq!(code, Some(2), "{command} {args:?}: {text}");
+        for needle in needles {
+            assert!(
+                text.contains(needle),
+                "{command} {args:?}: lacks {needle:?}: {text}"
+            );
+        }
+    }
+    assert!(!d.join("big.csv").exists());
+
+    long_spec(d);
+    let mut child = Command::new(exe("sweep"))
+        .args(["long.toml", "--out", "long.csv", "--threads", "1"])
+        .current_dir(d)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr_pipe = child.stderr.take().unwrap();
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        use std::io::BufRead;
+        for line in std::io::BufReader::new(stderr_pipe)
+            .lines()
+            .map_while(Result::ok)
+        {
+            let _ = send.send(line);
+        }
+    });
+    let started = std::time::Instant::now();
+    let mut seen = Vec::new();
+    let mut found = false;
+    while started.elapsed().as_secs() < 30 && !found {
+        if let Ok(line) = receive.recv_timeout(std::time::Duration::from_millis(200)) {
+            found = line.contains("of 3 points written") && line.contains("elapsed");
+            seen.push(line);
+        }
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(found, "no progress line within 30 s: {seen:?}");
+}

@@ -46,6 +46,9 @@ pub struct RunArgs {
     /// Run only the I-th of N deterministic slices of the grid (0-based), for a cluster.
     #[arg(long, value_name = "I/N", value_parser = |s: &str| Shard::parse(s))]
     pub shard: Option<Shard>,
+    /// Run a grid of more than 10⁷ points (refused otherwise, with its size).
+    #[arg(long)]
+    pub large: bool,
     /// Worker threads [default: all cores; at most 4 per core and one per point to run].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
@@ -212,6 +215,21 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
             };
             let spec = sweep::load(&spec_path)?;
             let shard = r.shard.unwrap_or(Shard::WHOLE);
+            let points = shard.range(spec.points).len();
+            if points > sweep::LARGE_GRID_POINTS && !r.large {
+                // A row is about a dozen bytes per column (numbers in shortest form).
+                let columns = 3 + spec.axes.len() + spec.outcomes.len();
+                let bytes = points as f64 * columns as f64 * 12.0;
+                return Err(CliError::BadInput(format!(
+                    "{}: {points} points to run, a CSV of ≈ {:.1e} bytes and, at a few ms a \
+                     point, about {:.0} core-hours; more than {} needs --large (or split it \
+                     with --shard / sweep slurm)",
+                    spec_path.display(),
+                    bytes,
+                    points as f64 * 3e-3 / 3600.0,
+                    sweep::LARGE_GRID_POINTS
+                )));
+            }
             let out = r.out.unwrap_or_else(|| {
                 let whole = default_out(&spec_path);
                 if shard == Shard::WHOLE {

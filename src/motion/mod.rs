@@ -288,6 +288,17 @@ fn duration_words(seconds: f64) -> String {
 /// machines (a whirl step is a few µs), far beyond any figure of the paper (≤ 10⁵ steps).
 pub const MAX_ENGINE_STEPS: f64 = 1e9;
 
+/// Time of one engine step of a scene without strands, s: 10⁹ steps ≈ an hour
+/// ([`MAX_ENGINE_STEPS`]).
+pub const ENGINE_STEP_SECONDS: f64 = 3.6e-6;
+
+/// Time each strand adds to an engine step, s: measured 0.16 s for 2000 steps of
+/// `vibrate --strings 1000 --solver engine` (80 µs a step, 75 ns a strand), rounded up.
+/// The step limit is on time, so a web of N strands gets 10⁹ × 3.6 µs / (3.6 µs + N × 80
+/// ns) steps: `vibrate --strings 1000 --t-end 250000 --solver engine` (10⁹ steps, ≈ 22 h)
+/// is refused.
+pub const ENGINE_STRAND_STEP_SECONDS: f64 = 8e-8;
+
 /// Most oscillation periods of the fastest frequency an ODE run may span: the adaptive
 /// solver takes tens of steps per period at the default tolerances, so 10⁷ periods are
 /// already ~10⁸ steps (minutes); the paper's runs span < 10³.
@@ -399,11 +410,21 @@ fn check_steps<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<Str
     let settings = scene.engine_settings();
     let dt = settings.effective_dt(run.sample_dt);
     let steps = run.t_end / dt;
-    if steps.is_nan() || steps > MAX_ENGINE_STEPS {
+    // Each strand adds to a step's cost: the limit is on the stepping's time.
+    let strands = scene.ode_event_work().map_or(0, |w| w.strands);
+    let step_seconds = ENGINE_STEP_SECONDS + strands as f64 * ENGINE_STRAND_STEP_SECONDS;
+    let most = MAX_ENGINE_STEPS * ENGINE_STEP_SECONDS / step_seconds;
+    if steps.is_nan() || steps > most {
+        let web = if strands > 0 {
+            format!(" for {strands} strands")
+        } else {
+            String::new()
+        };
         return Err(format!(
-            "run.t_end / engine step = {} s / {dt:e} s = {steps:.3e} engine steps; at most \
-             {MAX_ENGINE_STEPS:e} (≈ an hour of stepping): shorten t_end or use --solver ode",
-            run.t_end
+            "run.t_end / engine step = {} s / {dt:e} s = {steps:.3e} engine steps (≈ {} of \
+             stepping); at most {most:.3e}{web} (≈ an hour): shorten t_end or use --solver ode",
+            run.t_end,
+            duration_words(steps * step_seconds)
         ));
     }
     let Some(w) = omega else {

@@ -89,6 +89,13 @@ impl Shard {
     }
 }
 
+/// Seconds between two progress lines on stderr when it is not a terminal (no bar).
+pub const PROGRESS_LOG_SECONDS: f64 = 10.0;
+
+/// Grids beyond this many points are refused unless asked for (`sweep --large`): 10⁷
+/// rows are ≈ 1 GB of CSV and, at a few ms a point, a day of one core.
+pub const LARGE_GRID_POINTS: usize = 10_000_000;
+
 /// Most worker threads per core a sweep starts (`--threads` beyond is cut, as it is to the
 /// points left to run).
 pub const MAX_THREADS_PER_CORE: usize = 4;
@@ -115,7 +122,8 @@ pub struct Options {
     pub existing: Existing,
     /// Worker threads (`None`: all cores).
     pub threads: Option<usize>,
-    /// Draw a progress bar with an ETA on stderr.
+    /// Draw a progress bar with an ETA on stderr; otherwise write a progress line every
+    /// [`PROGRESS_LOG_SECONDS`].
     pub progress: bool,
 }
 
@@ -356,6 +364,27 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
     let next = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
+    // Off a terminal (a batch job's log) there is no bar: a line every
+    // PROGRESS_LOG_SECONDS says how far the sweep is.
+    let progress_log = Mutex::new((std::time::Instant::now(), 0usize));
+    let log_progress = |out: &Ordered| {
+        if options.progress {
+            return;
+        }
+        let mut log = progress_log.lock().unwrap_or_else(|p| p.into_inner());
+        if log.0.elapsed().as_secs_f64() < PROGRESS_LOG_SECONDS {
+            return;
+        }
+        log.0 = std::time::Instant::now();
+        let done = out.next;
+        let elapsed = started.elapsed().as_secs_f64();
+        let eta = elapsed / done.max(1) as f64 * (todo.len() - done.min(todo.len())) as f64;
+        eprintln!(
+            "sweep: {} of {} points written, {elapsed:.0} s elapsed, ETA ≈ {eta:.0} s",
+            resumed + done,
+            range.len()
+        );
+    };
     // Bounded by the points left and the cores: `--threads 65535` on a small grid once
     // started 65,535 threads, minutes of start-up with memory growing, for no speed.
     // Up to MAX_THREADS_PER_CORE per core are allowed (oversubscribing on purpose).
@@ -402,6 +431,7 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
                     if out.error.is_some() {
                         stop.store(true, Ordering::Relaxed);
                     }
+                    log_progress(&out);
                     bar.inc(1);
                 }
             });
