@@ -714,11 +714,13 @@ fn after_step<const N: usize, E: Events<N>>(
 ) -> Next<N> {
     // The earliest sign change of any event function in this step.
     let mut first: Option<(usize, f64)> = None;
+    let mut roots: Vec<(usize, f64)> = Vec::new();
     if crossing {
         for i in 0..out.g.len() {
             let (g_prev, g_curr) = (out.last_g[i], out.g[i]);
             if g_prev != 0.0 && g_curr != 0.0 && g_prev.signum() != g_curr.signum() {
                 let root = out.locate(i, t_prev, t_curr, g_prev, g_curr, dense);
+                roots.push((i, root));
                 if first.is_none_or(|(_, t)| root < t) {
                     first = Some((i, root));
                 }
@@ -745,9 +747,46 @@ fn after_step<const N: usize, E: Events<N>>(
             };
             Next::Stop
         }
-        EventAction::Restart(y_new) => {
+        EventAction::Restart(mut y_new) => {
+            // Duplicate events: a function equal to index's here, with its root at the same
+            // time, fires now as well. Two strands to one anchor have the same event
+            // function: left to the next step, the second was located at t_event again,
+            // whose restart left the first's sign on the old side at t_event, and so on:
+            // `web3d` with coincident anchors restarted at t = 0.11130732295088414 s
+            // without end (events 0 and 1 alternating).
+            // Only exact duplicates (the same value as index's at t_event, a root at the
+            // same time): functions that merely share a root time may mean something else
+            // after index's handler (web3d's mode switches change what its sliding events
+            // watch), and keep their own turn.
+            let g_index = out.events.value(index, t_event, &y_event);
+            let mut fired = vec![index];
             for i in 0..out.last_g.len() {
-                out.last_g[i] = if i == index {
+                if i == index || out.last_g[i] == 0.0 {
+                    continue;
+                }
+                let duplicate = roots.iter().any(|&(j, t)| j == i && t == t_event)
+                    && out.events.value(i, t_event, &y_event) == g_index;
+                if duplicate {
+                    out.run.events.push(LocatedEvent {
+                        index: i,
+                        t: t_event,
+                        y: y_new,
+                    });
+                    match out.events.on_event(i, t_event, &y_new) {
+                        EventAction::Stop => {
+                            out.run.end = OdeEnd::Stopped {
+                                t: t_event,
+                                y: y_new,
+                            };
+                            return Next::Stop;
+                        }
+                        EventAction::Restart(y) => y_new = y,
+                    }
+                    fired.push(i);
+                }
+            }
+            for i in 0..out.last_g.len() {
+                out.last_g[i] = if fired.contains(&i) {
                     0.0
                 } else {
                     out.events.value(i, t_event, &y_new)

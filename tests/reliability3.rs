@@ -1233,3 +1233,79 @@ fn huge_work_is_estimated_and_refused_and_long_sweeps_report_progress() {
     let _ = child.wait();
     assert!(found, "no progress line within 30 s: {seen:?}");
 }
+
+/// Defect 9: `web3d --solver ode` with two coincident anchors stalled at t ≈ 0.1 s (the
+/// engine and `vibrate` finished). Why: the two strands have the same event function;
+/// after the first's restart the second was located at the same time again, whose restart
+/// left the first on the old side, and so on (events 0 and 1 alternated at t =
+/// 0.11130732295088414 s without end). Simultaneous events now fire together
+/// (src/ode.rs). Expected from physics: two strands of stiffness k to one anchor are one
+/// strand of 2k, so the run equals that web's, sample for sample.
+#[test]
+fn coincident_anchors_are_one_strand_of_summed_stiffness() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = |anchors: &str, stiffness: &str| {
+        format!(
+            "motion = \"web3d\"\n[run]\nt_end = 0.5\n[web3d]\nweb = \"points\"\nanchors = {anchors}\nstrand_stiffness = {stiffness}\n"
+        )
+    };
+    std::fs::write(
+        d.join("two.toml"),
+        scene(
+            "[[0.2, 0.0, 0.0], [0.2, 0.0, 0.0], [-0.1, 0.17, 0.0], [-0.1, -0.17, 0.0]]",
+            "[1.0, 1.0, 1.0, 1.0]",
+        ),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("one.toml"),
+        scene(
+            "[[0.2, 0.0, 0.0], [-0.1, 0.17, 0.0], [-0.1, -0.17, 0.0]]",
+            "[2.0, 1.0, 1.0]",
+        ),
+    )
+    .unwrap();
+    for name in ["one", "two"] {
+        let scene_file = format!("{name}.toml");
+        let csv = format!("{name}.csv");
+        let mut child = Command::new(exe("web3d"))
+            .args([
+                "--scene",
+                &scene_file,
+                "--solver",
+                "ode",
+                "--no-record",
+                "--csv",
+                &csv,
+            ])
+            .current_dir(d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let code = wait_bounded(&mut child, std::time::Duration::from_secs(20));
+        assert_eq!(code, Some(0), "{name}: did not finish");
+    }
+    let rows = |name: &str| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(d.join(format!("{name}.csv")))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (one, two) = (rows("one"), rows("two"));
+    assert_eq!(one.len(), 501);
+    assert_eq!(one.len(), two.len());
+    for (a, b) in one.iter().zip(&two) {
+        // Positions and velocities (not the taut count: 2 strands there are 1 here).
+        for c in 0..7 {
+            assert!(
+                (a[c] - b[c]).abs() <= 1e-9 * (1.0 + a[c].abs()),
+                "t = {}: {a:?} vs {b:?}",
+                a[0]
+            );
+        }
+    }
+}
