@@ -121,6 +121,17 @@ impl CommonArgs {
                 csv.display()
             )));
         }
+        // A folder (`--csv .`, `--csv out`) is refused with both solvers too: the names
+        // derived from it (`out-ode.csv` beside the folder, `./-ode.csv`) are not what was
+        // asked for.
+        if let Some(csv) = &self.csv
+            && (csv.file_name().is_none() || record::resolve_target(csv).is_ok_and(|p| p.is_dir()))
+        {
+            return Err(CliError::BadInput(format!(
+                "--csv {}: is a folder; give a file name",
+                csv.display()
+            )));
+        }
         for solver in [Solver::Ode, Solver::Engine] {
             if let Some(path) = self.csv_path(solver) {
                 check_output("--csv", &path)?;
@@ -146,6 +157,15 @@ impl CommonArgs {
         outputs.extend(options.rrd.iter().map(|p| ("--rrd", p.clone())));
         outputs.extend(options.mcap.iter().map(|p| ("--mcap", p.clone())));
         check_distinct(&outputs)?;
+        if outputs.iter().any(|(_, p)| record::is_stdout(p)) {
+            OUTPUT_ON_STDOUT.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        if let Some(scene) = &self.scene {
+            for (flag, path) in &outputs {
+                record::check_not_input(flag, path, &[("--scene", scene)])
+                    .map_err(CliError::BadInput)?;
+            }
+        }
         if let rerun::Live::Connect(url) = &options.live
             && url.parse::<::rerun::external::re_uri::ProxyUri>().is_err()
         {
@@ -212,7 +232,13 @@ pub fn run<M: Motion>(args: &CommonArgs, scene: &M) -> Result<(), CliError> {
     if let (SolverChoice::Engine, Some(why)) = (args.solver, unavailable) {
         return Err(CliError::BadInput(format!("--solver engine: {why}")));
     }
-    let warnings = motion::check_work(scene, args.solver).map_err(CliError::BadInput)?;
+    // The work checks weigh values together; the message names where they came from.
+    let origin = args.scene.as_ref().map_or_else(
+        || "the flags and the paper's defaults".to_string(),
+        |p| p.display().to_string(),
+    );
+    let warnings = motion::check_work(scene, args.solver)
+        .map_err(|m| CliError::BadInput(format!("{origin}: {m}")))?;
     args.check_outputs(scene)?;
     for warning in warnings {
         eprintln!("{}: {warning}", M::COMMAND);
@@ -318,22 +344,36 @@ pub fn parse_args<T: clap::Parser>() -> T {
     }
 }
 
-/// Turn a command's result into its message on stderr and its exit code.
+/// Most characters of one line of an error message ([`finish`]): a backstop behind the
+/// echo cap on user input ([`ECHO_LIMIT`]), well above the longest message the commands
+/// write (a work estimate, ≈ 600 characters).
+pub const MESSAGE_LINE_LIMIT: usize = 10 * ECHO_LIMIT;
+
+/// Turn a command's result into its message on stderr and its exit code. Every line is
+/// capped at [`MESSAGE_LINE_LIMIT`] characters, whatever input a message echoes.
 pub fn finish(program: &str, result: Result<(), CliError>) -> ExitCode {
+    let capped = |message: &str| {
+        message
+            .lines()
+            .map(|line| cap_echo(line, MESSAGE_LINE_LIMIT))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::BadInput(message)) => {
-            eprintln!("{program}: error: {message}");
+            eprintln!("{program}: error: {}", capped(&message));
             ExitCode::from(2)
         }
         Err(CliError::RunFailed(message)) => {
-            eprintln!("{program}: run failed: {message}");
+            eprintln!("{program}: run failed: {}", capped(&message));
             ExitCode::from(1)
         }
     }
 }
 
-fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
+/// Refuse `path` for `flag` unless [`record::check_writable`] accepts it.
+pub(crate) fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
     record::check_writable(path).map_err(|e| {
         CliError::BadInput(format!(
             "{flag} {}: cannot write there: {e}",
@@ -342,10 +382,19 @@ fn check_output(flag: &str, path: &Path) -> Result<(), CliError> {
     })
 }
 
-/// Print to stdout, ignoring a closed pipe (`whirl | head` must not panic or lose files).
+/// Set when an output is standard output (`--csv -`): the summary then goes to stderr, so
+/// stdout holds only that output.
+static OUTPUT_ON_STDOUT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Print to stdout — or to stderr when an output goes to stdout — ignoring a closed pipe
+/// (`whirl | head` must not panic or lose files).
 pub fn say(text: &str) {
     use std::io::Write;
-    let _ = std::io::stdout().write_all(text.as_bytes());
+    if OUTPUT_ON_STDOUT.load(std::sync::atomic::Ordering::Relaxed) {
+        let _ = std::io::stderr().write_all(text.as_bytes());
+    } else {
+        let _ = std::io::stdout().write_all(text.as_bytes());
+    }
 }
 
 /// Write the CSV if asked for.
@@ -379,10 +428,26 @@ fn report_recordings(
 /// After the outputs are written: a failed run is exit code 1.
 pub fn failure<S: Sample>(trajectory: &Trajectory<S>) -> Result<(), CliError> {
     match &trajectory.end {
-        crate::trajectory::RunEnd::Failed { t, reason } => Err(CliError::RunFailed(format!(
-            "{} solver stopped at t = {t:.6} s: {reason}; the samples before it were written",
-            trajectory.solver
-        ))),
+        crate::trajectory::RunEnd::Failed { t, reason } => {
+            // Say what was written: the samples may end before `t` (a sample grid coarser
+            // than the solver's steps), or there may be none.
+            let written = match (trajectory.samples.len(), trajectory.samples.last()) {
+                (1, Some(last)) => {
+                    format!("the one sample, at t = {:.6} s, was written", last.time())
+                }
+                (n, Some(last)) => {
+                    format!(
+                        "the {n} samples up to t = {:.6} s were written",
+                        last.time()
+                    )
+                }
+                (_, None) => "no sample was finite, none was written".to_string(),
+            };
+            Err(CliError::RunFailed(format!(
+                "{} solver stopped at t = {t:.6} s: {reason}; {written}",
+                trajectory.solver
+            )))
+        }
         _ => Ok(()),
     }
 }

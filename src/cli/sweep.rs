@@ -46,7 +46,10 @@ pub struct RunArgs {
     /// Run only the I-th of N deterministic slices of the grid (0-based), for a cluster.
     #[arg(long, value_name = "I/N", value_parser = |s: &str| Shard::parse(s))]
     pub shard: Option<Shard>,
-    /// Worker threads [default: all cores].
+    /// Run a grid of more than 10⁷ points (refused otherwise, with its size).
+    #[arg(long)]
+    pub large: bool,
+    /// Worker threads [default: all cores; at most 4 per core and one per point to run].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
 }
@@ -62,6 +65,10 @@ pub enum SweepCommand {
         /// The shard CSVs.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
+        /// The spec the shards were run from: their header must be its (spec digest
+        /// included) and every row's axis values its point's.
+        #[arg(long, value_name = "SPEC")]
+        spec: Option<PathBuf>,
     },
     /// Write the Slurm array job for SPEC (one task per shard, then a merge job that
     /// depends on them) and, with --submit, submit it.
@@ -118,8 +125,9 @@ fn default_out(spec: &Path) -> PathBuf {
 /// Run the `sweep` command.
 pub fn run(args: SweepArgs) -> Result<(), CliError> {
     match args.command {
-        Some(SweepCommand::Merge { out, shards }) => {
-            let points = sweep::merge(&out, &shards)?;
+        Some(SweepCommand::Merge { out, shards, spec }) => {
+            let spec = spec.map(|s| sweep::load(&s)).transpose()?;
+            let points = sweep::merge(&out, &shards, spec.as_ref())?;
             eprintln!(
                 "sweep: merged {} shards, {points} points → {}",
                 shards.len(),
@@ -162,6 +170,25 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
                 partition,
                 time,
             };
+            job.check().map_err(CliError::BadInput)?;
+            // Every file the job writes — the merged CSV, the scripts, the shards — lands
+            // beside --out: a folder or a device there is refused (`/dev/null` once gave
+            // `/dev/null.sbatch`), and none may be an input.
+            let resolved = crate::record::resolve_target(&job.out).unwrap_or(job.out.clone());
+            if resolved.is_dir() || crate::record::is_special_file(&resolved) {
+                return Err(CliError::BadInput(format!(
+                    "--out {}: is a folder or a device; give the merged CSV's file name (the scripts and shards go beside it)",
+                    job.out.display()
+                )));
+            }
+            let (array_path, merge_path) = job.script_paths();
+            // The shards differ only in their index: the last has the longest name.
+            let last_shard = job.shards().pop().unwrap_or(job.out.clone());
+            for written in [job.out.clone(), array_path, merge_path, last_shard] {
+                super::check_output("--out", &written)?;
+                crate::record::check_not_input("--out", &written, &loaded.inputs())
+                    .map_err(CliError::BadInput)?;
+            }
             let (array, merge) = job
                 .write()
                 .map_err(|e| CliError::BadInput(format!("cannot write the job scripts: {e}")))?;
@@ -188,6 +215,21 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
             };
             let spec = sweep::load(&spec_path)?;
             let shard = r.shard.unwrap_or(Shard::WHOLE);
+            let points = shard.range(spec.points).len();
+            if points > sweep::LARGE_GRID_POINTS && !r.large {
+                // A row is about a dozen bytes per column (numbers in shortest form).
+                let columns = 3 + spec.axes.len() + spec.outcomes.len();
+                let bytes = points as f64 * columns as f64 * 12.0;
+                return Err(CliError::BadInput(format!(
+                    "{}: {points} points to run, a CSV of ≈ {:.1e} bytes and, at a few ms a \
+                     point, about {:.0} core-hours; more than {} needs --large (or split it \
+                     with --shard / sweep slurm)",
+                    spec_path.display(),
+                    bytes,
+                    points as f64 * 3e-3 / 3600.0,
+                    sweep::LARGE_GRID_POINTS
+                )));
+            }
             let out = r.out.unwrap_or_else(|| {
                 let whole = default_out(&spec_path);
                 if shard == Shard::WHOLE {

@@ -67,6 +67,12 @@ pub trait Motion: View<Self::Sample> + Sized + Sync {
     /// What the first integral of [`Motion::first_integral_drift`] is, with its unit.
     const FIRST_INTEGRAL: &'static str;
 
+    /// The decay rate of the scene's viscous damping, c/m in 1/s, if it has damping: the
+    /// ODE solver's steps are bounded by it as by a frequency ([`check_work`]).
+    fn damping_rate(&self) -> Option<f64> {
+        None
+    }
+
     /// The fastest angular frequency of the scene's linear motion, rad/s, if the model
     /// gives one: what the engine's step must resolve ([`check_work`]).
     fn fastest_frequency(&self) -> Option<f64> {
@@ -222,6 +228,12 @@ pub struct EventWork {
     pub omega: f64,
     /// The scene keys and flags that set the strand count, for the message.
     pub keys: &'static str,
+    /// What to do instead, for the message.
+    pub remedy: &'static str,
+    /// Measured time of one strand-force evaluation, s, on this motion's ODE (with its
+    /// share of the step's and the event's other work): [`STRAND_EVALUATION_SECONDS`] for
+    /// `vibrate`'s webs. The limits are on the time this gives.
+    pub evaluation_seconds: f64,
 }
 
 /// Measured per strand event: the restart begins at the run's first step (tens of ns at
@@ -238,9 +250,11 @@ pub const MAX_STRAND_EVALUATIONS: f64 = 1e12;
 /// minute at 3.6 ns each.
 pub const WARN_STRAND_EVALUATIONS: f64 = 1e10;
 
-/// Time of one strand-force evaluation, s, measured at 1000 strands (10.0 s for 2.77·10⁹):
-/// only to put the estimate in words.
-const STRAND_EVALUATION_SECONDS: f64 = 3.6e-9;
+/// Time of one strand-force evaluation in `vibrate`'s strand webs, s, measured at 1000
+/// strands (10.0 s for 2.77·10⁹). [`MAX_STRAND_EVALUATIONS`] and
+/// [`WARN_STRAND_EVALUATIONS`] are counts at this cost; a motion whose evaluations cost
+/// more ([`EventWork::evaluation_seconds`]) gets proportionally fewer.
+pub const STRAND_EVALUATION_SECONDS: f64 = 3.6e-9;
 
 impl EventWork {
     /// Events of a run of `t_end`, s: at most two per strand (slack, taut again) per
@@ -274,6 +288,17 @@ fn duration_words(seconds: f64) -> String {
 /// machines (a whirl step is a few µs), far beyond any figure of the paper (≤ 10⁵ steps).
 pub const MAX_ENGINE_STEPS: f64 = 1e9;
 
+/// Time of one engine step of a scene without strands, s: 10⁹ steps ≈ an hour
+/// ([`MAX_ENGINE_STEPS`]).
+pub const ENGINE_STEP_SECONDS: f64 = 3.6e-6;
+
+/// Time each strand adds to an engine step, s: measured 0.16 s for 2000 steps of
+/// `vibrate --strings 1000 --solver engine` (80 µs a step, 75 ns a strand), rounded up.
+/// The step limit is on time, so a web of N strands gets 10⁹ × 3.6 µs / (3.6 µs + N × 80
+/// ns) steps: `vibrate --strings 1000 --t-end 250000 --solver engine` (10⁹ steps, ≈ 22 h)
+/// is refused.
+pub const ENGINE_STRAND_STEP_SECONDS: f64 = 8e-8;
+
 /// Most oscillation periods of the fastest frequency an ODE run may span: the adaptive
 /// solver takes tens of steps per period at the default tolerances, so 10⁷ periods are
 /// already ~10⁸ steps (minutes); the paper's runs span < 10³.
@@ -304,6 +329,8 @@ fn check_event_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Optio
     };
     let t_end = scene.run_settings().t_end;
     let evaluations = work.evaluations(t_end);
+    // The limits are times: counts at vibrate's cost per evaluation.
+    let equivalent = evaluations * work.evaluation_seconds / STRAND_EVALUATION_SECONDS;
     let cost = format!(
         "{} strands ({}) over run.t_end = {t_end} s: about {:.1e} slack/taut events (two \
          per strand per period of ω = {:.4e} rad/s), each an exact restart of the ODE \
@@ -313,16 +340,16 @@ fn check_event_work<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Optio
         work.keys,
         work.events(t_end),
         work.omega,
-        duration_words(evaluations * STRAND_EVALUATION_SECONDS),
+        duration_words(evaluations * work.evaluation_seconds),
     );
-    let remedy = "use fewer strands, a shorter t_end, --solver engine, or --strings inf (the \
-                  continuum limit of many strands)";
-    if evaluations.is_nan() || evaluations > MAX_STRAND_EVALUATIONS {
+    let remedy = work.remedy;
+    if equivalent.is_nan() || equivalent > MAX_STRAND_EVALUATIONS {
         return Err(format!(
-            "{cost}; at most {MAX_STRAND_EVALUATIONS:e} (≈ an hour): {remedy}"
+            "{cost}; at most ≈ an hour ({MAX_STRAND_EVALUATIONS:e} evaluations at {:.1} ns): {remedy}",
+            STRAND_EVALUATION_SECONDS * 1e9
         ));
     }
-    if evaluations > WARN_STRAND_EVALUATIONS {
+    if equivalent > WARN_STRAND_EVALUATIONS {
         return Ok(Some(format!(
             "warning: the ODE will be slow: {cost}; {remedy}"
         )));
@@ -360,17 +387,44 @@ fn check_steps<M: Motion>(scene: &M, solvers: SolverChoice) -> Result<Option<Str
             ));
         }
     }
+    // A damping rate λ = c/m bounds the explicit solver's steps as ω does (its stability
+    // interval on the negative real axis is a few units of h·λ): `shake` with damping =
+    // 1e6 N·s/m (λ = 1e9 /s) took 9.8 s per 0.01 s of run, ≈ 5 hours for 20 s.
+    if let Some(rate) = scene.damping_rate().filter(|r| *r > 0.0)
+        && solvers.runs_ode()
+    {
+        let periods = rate * run.t_end / std::f64::consts::TAU;
+        if periods.is_nan() || periods > MAX_PERIODS {
+            return Err(format!(
+                "the damping's decay rate c/m = {rate:.4e} 1/s over run.t_end = {} s is \
+                 {periods:.3e} time constants / 2π; at most {MAX_PERIODS:e} (the ODE solver's \
+                 steps shrink to ≈ 1/rate and it would not finish): lower the damping or \
+                 shorten t_end",
+                run.t_end
+            ));
+        }
+    }
     if !solvers.runs_engine() || scene.engine_unavailable().is_some() {
         return Ok(None);
     }
     let settings = scene.engine_settings();
     let dt = settings.effective_dt(run.sample_dt);
     let steps = run.t_end / dt;
-    if steps.is_nan() || steps > MAX_ENGINE_STEPS {
+    // Each strand adds to a step's cost: the limit is on the stepping's time.
+    let strands = scene.ode_event_work().map_or(0, |w| w.strands);
+    let step_seconds = ENGINE_STEP_SECONDS + strands as f64 * ENGINE_STRAND_STEP_SECONDS;
+    let most = MAX_ENGINE_STEPS * ENGINE_STEP_SECONDS / step_seconds;
+    if steps.is_nan() || steps > most {
+        let web = if strands > 0 {
+            format!(" for {strands} strands")
+        } else {
+            String::new()
+        };
         return Err(format!(
-            "run.t_end / engine step = {} s / {dt:e} s = {steps:.3e} engine steps; at most \
-             {MAX_ENGINE_STEPS:e} (≈ an hour of stepping): shorten t_end or use --solver ode",
-            run.t_end
+            "run.t_end / engine step = {} s / {dt:e} s = {steps:.3e} engine steps (≈ {} of \
+             stepping); at most {most:.3e}{web} (≈ an hour): shorten t_end or use --solver ode",
+            run.t_end,
+            duration_words(steps * step_seconds)
         ));
     }
     let Some(w) = omega else {

@@ -24,9 +24,31 @@ pub struct AtomicFile {
 /// Most symlinks followed when resolving a target (the kernel's own limit, `MAXSYMLINKS`).
 const MAX_SYMLINKS: usize = 40;
 
+/// The path `-` names standard output, as for most command-line tools: `/dev/stdout`.
+pub fn stdout_alias(path: &Path) -> &Path {
+    if path == Path::new("-") {
+        Path::new("/dev/stdout")
+    } else {
+        path
+    }
+}
+
+/// Whether `path` (`-` included) is this process's standard output.
+pub fn is_stdout(path: &Path) -> bool {
+    let path = stdout_alias(path);
+    path == Path::new("/dev/stdout") || same_file(path, Path::new("/dev/stdout"))
+}
+
 /// The path a write to `target` lands on: `target` with its symlinks followed (a dangling
-/// link gives the path it points to, which the write then creates).
+/// link gives the path it points to, which the write then creates). `-` is standard
+/// output. A path that leads to a device, FIFO or socket is kept as given: `/dev/stdout`
+/// on a pipe is a link to `/proc/self/fd/1`, itself a link to `pipe:[N]`, which is no
+/// path, though opening `/dev/stdout` reaches the pipe.
 pub fn resolve_target(target: &Path) -> io::Result<PathBuf> {
+    let target = stdout_alias(target);
+    if fs::metadata(target).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        return Ok(target.to_path_buf());
+    }
     let mut path = target.to_path_buf();
     for _ in 0..MAX_SYMLINKS {
         match fs::symlink_metadata(&path) {
@@ -50,6 +72,13 @@ pub fn resolve_target(target: &Path) -> io::Result<PathBuf> {
 pub fn is_special_file(path: &Path) -> bool {
     fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
+
+/// Longest file name most file systems take (Linux's `NAME_MAX`), bytes.
+pub const NAME_MAX: usize = 255;
+
+/// Longest target file name, bytes: its temporary name `.NAME.partial-PID` (a PID has at
+/// most 10 digits) must fit in [`NAME_MAX`].
+pub const MAX_TARGET_NAME: usize = NAME_MAX - ".".len() - ".partial-".len() - 10;
 
 /// The temporary name beside `target` for this process.
 fn temporary_name(target: &Path) -> PathBuf {
@@ -120,6 +149,12 @@ impl AtomicFile {
             writer: Some(BufWriter::new(file)),
             direct: false,
         })
+    }
+
+    /// Whether this writes straight to a device or FIFO (see the type's docs): no
+    /// temporary file, and perhaps no seeking (a pipe).
+    pub fn is_direct(&self) -> bool {
+        self.direct
     }
 
     /// The writer for the content.
@@ -195,10 +230,20 @@ pub fn check_writable(target: &Path) -> io::Result<()> {
     if is_special_file(&resolved) {
         return Ok(());
     }
-    if resolved.file_name().is_none() {
+    let Some(name) = resolved.file_name() else {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "it has no file name",
+        ));
+    };
+    if name.len() > MAX_TARGET_NAME {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "its name is {} bytes; at most {MAX_TARGET_NAME} are allowed (it is written as \
+                 .NAME.partial-PID first, and a file name holds at most {NAME_MAX} bytes)",
+                name.len()
+            ),
         ));
     }
     // The nearest folder on the path that exists: the run would create the rest.
@@ -231,4 +276,59 @@ pub fn write_atomic(target: &Path, text: &[u8]) -> io::Result<()> {
     let mut file = AtomicFile::create(target)?;
     file.writer().write_all(text)?;
     file.commit()
+}
+
+/// Whether `a` and `b` name the same existing file: the same inode on the same device,
+/// after following symlinks, so hard links and symlinks to a file count as that file. A
+/// path that does not exist is no file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (fs::metadata(a), fs::metadata(b)) {
+            (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        match (fs::canonicalize(a), fs::canonicalize(b)) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        }
+    }
+}
+
+/// Whether the open `file` is the file at `path` now (the same inode): a file renamed
+/// over `path` since it was opened is not.
+pub fn same_file_handle(file: &File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), fs::metadata(path)) {
+            (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (file, path);
+        true
+    }
+}
+
+/// Refuse an output that is one of the run's inputs (`inputs`: each with what names it,
+/// a flag or "the spec's scene"): writing it would replace the input. Special files
+/// (`/dev/null`, a FIFO) are not replaced and may be both.
+pub fn check_not_input(flag: &str, output: &Path, inputs: &[(&str, &Path)]) -> Result<(), String> {
+    for (what, input) in inputs {
+        if same_file(output, input) && !is_special_file(output) {
+            return Err(format!(
+                "{flag} {}: is the same file as {what} {}; writing it would replace that input — give the output its own path",
+                output.display(),
+                input.display()
+            ));
+        }
+    }
+    Ok(())
 }
