@@ -130,7 +130,8 @@ pub struct ActiveCell {
     pub ratio: f64,
     /// Largest in-plane displacement over the seed.
     pub growth: f64,
-    /// Largest in-plane share of the mode energy.
+    /// Largest in-plane share E_∥/(E_∥ + E_n) of the linearised mode energies over the
+    /// run's last linear normal period (at φ₋).
     pub in_plane_share: f64,
     /// Largest normal excursion, m.
     pub normal_amplitude: f64,
@@ -189,9 +190,21 @@ fn in_plane_direction() -> [f64; 2] {
 
 /// Largest share of the mode energy in the in-plane (`true`) or normal motion over a run.
 fn largest_share(lin: &Web3dLinear, run: &web3d::Web3dRun, in_plane: bool) -> f64 {
+    largest_share_from(lin, run, in_plane, f64::NEG_INFINITY)
+}
+
+/// Largest share of the mode energy in the in-plane (`true`) or normal motion over the
+/// samples of a run from time `from`, s.
+fn largest_share_from(
+    lin: &Web3dLinear,
+    run: &web3d::Web3dRun,
+    in_plane: bool,
+    from: f64,
+) -> f64 {
     run.trajectory
         .samples
         .iter()
+        .filter(|s| s.t >= from)
         .map(|s| {
             let (e_in, e_n) = lin.energies(s.position, s.velocity);
             let total = e_in + e_n;
@@ -242,7 +255,8 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
     let stretch = stretch_for_ratio(ratio);
     let params = web(n, stretch, Web3dStrategy::Pump);
     let lin = params.linearise(params.phi_minus);
-    let t_end = periods / lin.out_of_plane_frequency();
+    let period = 1.0 / lin.out_of_plane_frequency();
+    let t_end = periods * period;
     let [dx, dy] = in_plane_direction();
     let x0 = lin.equilibrium;
     let initial = Web3dInitial {
@@ -269,7 +283,17 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
         stretch,
         ratio: lin.out_of_plane_frequency() / params.in_plane_frequency(params.phi_minus),
         growth: in_plane / ACTIVE_SEED,
-        in_plane_share: largest_share(&lin, &run, true),
+        // Over the run's last linear normal period, not the whole run: the whole run's
+        // maximum is the t = 0 share k_∥ seed²/(k_∥ seed² + k_n start²) (the pump only adds
+        // normal energy), which depends on the ratio alone. The last period says where the
+        // run ended: a share of order one if the in-plane motion took off with the normal
+        // one, below the start's if the pump outgrew it.
+        in_plane_share: largest_share_from(
+            &lin,
+            &run,
+            true,
+            samples.last().map_or(0.0, |s| s.t) - period,
+        ),
         normal_amplitude: normal,
         t_reached: samples.last().map_or(0.0, |s| s.t),
         completed: !run.trajectory.failed(),
@@ -812,6 +836,37 @@ mod tests {
         let md = run(&out, false).unwrap();
         std::fs::write(out.join("section.md"), &md).unwrap();
         eprintln!("full section in {:.1} s", started.elapsed().as_secs_f64());
+    }
+
+    #[test]
+    fn the_active_in_plane_share_measures_the_run_not_its_start() {
+        // The share at t = 0 follows from the start alone: E_∥ = ½ k_∥ seed², E_n = ½ k_n
+        // start² with k_∥ along the seed's direction. It depends on the ratio, not on N.
+        let sizes = Web3dSizes::quick();
+        let ratio = ratio_grid(sizes.ratios)[0];
+        let shares: Vec<f64> = STRINGS
+            .iter()
+            .map(|&n| {
+                let params = web(n, stretch_for_ratio(ratio), Web3dStrategy::Pump);
+                let lin = params.linearise(params.phi_minus);
+                let [dx, dy] = in_plane_direction();
+                let k = &lin.stiffness;
+                let k_in = k[(0, 0)] * dx * dx + 2.0 * k[(0, 1)] * dx * dy + k[(1, 1)] * dy * dy;
+                let e_in = k_in * ACTIVE_SEED * ACTIVE_SEED;
+                let start = e_in / (e_in + k[(2, 2)] * ACTIVE_START * ACTIVE_START);
+                let share = active(n, ratio, sizes.active_periods).in_plane_share;
+                assert!(
+                    (share / start - 1.0).abs() > 1e-3,
+                    "N = {n}: share {share} is the start's {start}"
+                );
+                share
+            })
+            .collect();
+        // The webs' nonlinear in-plane terms differ, so their runs' shares do too.
+        let (lo, hi) = shares
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
+        assert!(hi / lo - 1.0 > 1e-6, "{shares:?}");
     }
 
     #[test]
