@@ -8,9 +8,9 @@
 //! frequency ratio f_n/f_∥ = √(2s/(2s + ℓ₀)), s = a − h, is the same for every N, so the
 //! grid is uniform in that ratio and a follows from it.
 //! (b) Active: §3.1's pump (φ₊ = 30°, φ₋ = 0) on the same webs, undamped, from a 1 mm
-//! normal swing with a 1 µm in-plane seed, for a fixed number of linear normal periods (the
-//! swing grows by eq. 29's 2h sin φ₊ per cycle, to Figure 2's ~10 cm and beyond): how far
-//! the in-plane motion grows.
+//! normal swing with a 1 µm in-plane seed, for 64 linear normal periods (the swing grows by
+//! eq. 29's 2h sin φ₊ per cycle, past Figure 2's ~10 cm to metres): how far the in-plane
+//! motion grows, period by period, and the normal amplitude at which it takes off.
 //!
 //! Pure computation: runs in parallel (rayon), returns the markdown and writes a PNG and the
 //! raw CSV; every number in the prose is computed from the runs.
@@ -18,6 +18,7 @@
 use super::plot::{self, Panel, Series, Style};
 use crate::model::web3d::{self, Web3dInitial, Web3dLinear, Web3dParams, Web3dStrategy};
 use crate::ode::OdeSettings;
+use crate::trajectory::Web3dSample;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -41,8 +42,18 @@ const IN_PLANE_ANGLE_DEG: f64 = 20.0;
 const ACTIVE_SEED: f64 = 1e-6;
 /// Normal start of the active runs (Figure 2's), m.
 const ACTIVE_START: f64 = 1e-3;
-/// In-plane growth above which the report calls the in-plane motion excited.
+/// In-plane growth above which the report calls the in-plane motion excited (taken off).
 const EXCITED_GROWTH: f64 = 10.0;
+/// Linear normal periods of the old, short active runs, whose growth the prose quotes
+/// beside the long runs' (they found no take-off).
+const SHORT_PERIODS: usize = 8;
+/// Grid indices (into the ratio grid) of the ratios whose growth against periods the
+/// figure draws: the ends and the middle.
+fn growth_figure_ratios(ratios: usize) -> Vec<usize> {
+    let mut picked = vec![0, ratios / 2, ratios.saturating_sub(1)];
+    picked.dedup();
+    picked
+}
 
 /// Sizes of the sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +72,9 @@ impl Web3dSizes {
         Self {
             ratios: 16,
             passive_t_end: 10.0,
-            active_periods: 8.0,
+            // 64 periods: long enough that the in-plane motion takes off (grows more than
+            // EXCITED_GROWTH-fold) on every web of the grid; 48 runs cost ~10 s of CPU.
+            active_periods: 64.0,
         }
     }
     /// A small grid for CI and tests.
@@ -69,7 +82,7 @@ impl Web3dSizes {
         Self {
             ratios: 4,
             passive_t_end: 2.0,
-            active_periods: 4.0,
+            active_periods: 24.0,
         }
     }
 }
@@ -120,7 +133,7 @@ pub struct PassiveCell {
 }
 
 /// One active run's result.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ActiveCell {
     /// Strands N.
     pub strings: usize,
@@ -135,6 +148,15 @@ pub struct ActiveCell {
     pub in_plane_share: f64,
     /// Largest normal excursion, m.
     pub normal_amplitude: f64,
+    /// Linear normal periods (at φ₋) before the in-plane displacement first exceeded
+    /// `EXCITED_GROWTH` seeds (take-off); `None` if it never did.
+    pub takeoff_periods: Option<f64>,
+    /// Largest normal excursion before the take-off, m: the normal amplitude at which the
+    /// in-plane motion takes off.
+    pub takeoff_normal_amplitude: Option<f64>,
+    /// Per linear normal period k = 1, 2, …: (largest in-plane displacement over the seed,
+    /// largest normal excursion in m) within the k-th period.
+    pub history: Vec<(f64, f64)>,
     /// Time the run reached, s.
     pub t_reached: f64,
     /// Whether the run reached its end time.
@@ -195,12 +217,7 @@ fn largest_share(lin: &Web3dLinear, run: &web3d::Web3dRun, in_plane: bool) -> f6
 
 /// Largest share of the mode energy in the in-plane (`true`) or normal motion over the
 /// samples of a run from time `from`, s.
-fn largest_share_from(
-    lin: &Web3dLinear,
-    run: &web3d::Web3dRun,
-    in_plane: bool,
-    from: f64,
-) -> f64 {
+fn largest_share_from(lin: &Web3dLinear, run: &web3d::Web3dRun, in_plane: bool, from: f64) -> f64 {
     run.trajectory
         .samples
         .iter()
@@ -270,14 +287,26 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
     };
     let run = web3d::solve(&params, &initial, t_end, &settings());
     let samples = &run.trajectory.samples;
-    let in_plane = samples
-        .iter()
-        .map(|s| (s.position[0] - x0[0]).hypot(s.position[1] - x0[1]))
-        .fold(0.0, f64::max);
-    let normal = samples
-        .iter()
-        .map(|s| (s.position[2] - x0[2]).abs())
-        .fold(0.0, f64::max);
+    let in_plane_of = |s: &Web3dSample| (s.position[0] - x0[0]).hypot(s.position[1] - x0[1]);
+    let normal_of = |s: &Web3dSample| (s.position[2] - x0[2]).abs();
+    let in_plane = samples.iter().map(in_plane_of).fold(0.0, f64::max);
+    let normal = samples.iter().map(normal_of).fold(0.0, f64::max);
+    let mut history: Vec<(f64, f64)> = Vec::new();
+    let mut normal_so_far: f64 = 0.0;
+    let mut takeoff = None;
+    for s in samples {
+        let k = ((s.t / period).ceil() as usize).max(1);
+        if history.len() < k {
+            history.resize(k, (0.0, 0.0));
+        }
+        let (d, z) = (in_plane_of(s), normal_of(s));
+        let window = &mut history[k - 1];
+        *window = (window.0.max(d / ACTIVE_SEED), window.1.max(z));
+        normal_so_far = normal_so_far.max(z);
+        if takeoff.is_none() && d > EXCITED_GROWTH * ACTIVE_SEED {
+            takeoff = Some((s.t / period, normal_so_far));
+        }
+    }
     ActiveCell {
         strings: n,
         stretch,
@@ -295,6 +324,9 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
             samples.last().map_or(0.0, |s| s.t) - period,
         ),
         normal_amplitude: normal,
+        takeoff_periods: takeoff.map(|t| t.0),
+        takeoff_normal_amplitude: takeoff.map(|t| t.1),
+        history,
         t_reached: samples.last().map_or(0.0, |s| s.t),
         completed: !run.trajectory.failed(),
     }
@@ -359,23 +391,49 @@ fn passive_csv(cells: &[PassiveCell]) -> String {
     out
 }
 
+/// A value or an empty CSV field.
+fn optional(x: Option<f64>) -> String {
+    x.map(|x| x.to_string()).unwrap_or_default()
+}
+
 fn active_csv(cells: &[ActiveCell]) -> String {
     let mut out = String::from(
-        "strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude,t_reached,completed\n",
+        "strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude,takeoff_periods,takeoff_normal_amplitude,t_reached,completed\n",
     );
     for c in cells {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             c.strings,
             c.stretch,
             c.ratio,
             c.growth,
             c.in_plane_share,
             c.normal_amplitude,
+            optional(c.takeoff_periods),
+            optional(c.takeoff_normal_amplitude),
             c.t_reached,
             u8::from(c.completed)
         );
+    }
+    out
+}
+
+/// The active runs period by period: the in-plane growth and normal excursion within
+/// each linear normal period.
+fn growth_csv(cells: &[ActiveCell]) -> String {
+    let mut out = String::from("strings,stretch,ratio,period,in_plane_growth,normal_amplitude\n");
+    for c in cells {
+        for (k, (growth, normal)) in c.history.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{growth},{normal}",
+                c.strings,
+                c.stretch,
+                c.ratio,
+                k + 1
+            );
+        }
     }
     out
 }
@@ -440,6 +498,71 @@ fn figure(path: &Path, sweep: &Web3dSweep) -> Result<(), String> {
         log_y: true,
         ..Panel::default()
     });
+    // Growth against periods at a few ratios: N = 3 lines, N = 6 markers (they agree).
+    let ratios: Vec<f64> = {
+        let mut r: Vec<f64> = sweep.active.iter().map(|c| c.stretch).collect();
+        r.sort_by(f64::total_cmp);
+        r.dedup();
+        r
+    };
+    let mut series = Vec::new();
+    for (i, index) in growth_figure_ratios(ratios.len()).into_iter().enumerate() {
+        for (n, style) in [(STRINGS[0], Style::Line), (STRINGS[2], Style::Markers)] {
+            let Some(c) = sweep
+                .active
+                .iter()
+                .find(|c| c.strings == n && c.stretch == ratios[index])
+            else {
+                continue;
+            };
+            let x: Vec<f64> = (1..=c.history.len()).map(|k| k as f64).collect();
+            let y: Vec<f64> = c.history.iter().map(|h| h.0.max(1e-3)).collect();
+            series.push(Series::new(
+                &format!("N = {n}, ratio {:.2}", c.ratio),
+                &x,
+                &y,
+                plot::PALETTE[i],
+                style,
+            ));
+        }
+    }
+    panels.push(Panel {
+        title: "pumping: in-plane growth within each normal period".into(),
+        x_label: "linear normal periods".into(),
+        y_label: "in-plane displacement / seed".into(),
+        series,
+        reference_lines: vec![(1.0, "seed".into()), (EXCITED_GROWTH, "excited".into())],
+        log_y: true,
+        ..Panel::default()
+    });
+    let mut series = Vec::new();
+    for (i, &n) in STRINGS.iter().enumerate() {
+        let cells: Vec<&ActiveCell> = sweep
+            .active
+            .iter()
+            .filter(|c| c.strings == n && c.takeoff_normal_amplitude.is_some())
+            .collect();
+        let x: Vec<f64> = cells.iter().map(|c| c.ratio).collect();
+        let y: Vec<f64> = cells
+            .iter()
+            .map(|c| c.takeoff_normal_amplitude.unwrap_or(0.0))
+            .collect();
+        let style = if i == 0 { Style::Line } else { Style::Markers };
+        series.push(Series::new(
+            &format!("N = {n}"),
+            &x,
+            &y,
+            plot::PALETTE[i],
+            style,
+        ));
+    }
+    panels.push(Panel {
+        title: "pumping: normal amplitude at the in-plane take-off".into(),
+        x_label: "linear ratio f_n / f_in".into(),
+        y_label: "largest normal excursion before take-off (m)".into(),
+        series,
+        ..Panel::default()
+    });
     let mut series = Vec::new();
     for (i, &n) in STRINGS.iter().enumerate() {
         let mut cells: Vec<&PassiveCell> = sweep
@@ -487,6 +610,28 @@ fn short(x: f64) -> String {
     }
 }
 
+/// Largest in-plane growth of an active run over its first `periods` linear normal periods.
+fn growth_after(cell: &ActiveCell, periods: usize) -> f64 {
+    cell.history
+        .iter()
+        .take(periods)
+        .map(|h| h.0)
+        .fold(0.0, f64::max)
+}
+
+/// "lo–hi" of a list with `digits` decimals, "none" if empty.
+fn range(values: &[f64], digits: usize) -> String {
+    if values.is_empty() {
+        return "none".into();
+    }
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    format!("{lo:.digits$}–{hi:.digits$}")
+}
+
 /// Median of a non-empty list.
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
@@ -516,14 +661,17 @@ fn markdown(sweep: &Web3dSweep, sizes: &Web3dSizes, prefix: &str) -> String {
          share E_other/(E_in + E_n) of the linearised mode energies (docs/web3d.md) over the \
          run. Active runs pump (§3.1: φ₊ = 30°, φ₋ = 0), undamped, for {} periods of the \
          linear normal motion from a {} mm normal swing with a {} µm in-plane seed; the \
-         measure is the largest in-plane displacement over the seed. The grid is \
+         measures are the largest in-plane displacement over the seed, within each period \
+         and over the run, and the take-off: the first time the in-plane displacement \
+         exceeds {} seeds, and the largest normal excursion before it. The grid is \
          {} linear ratios f_n/f_in from 0.25 to 0.8 for N = 3, 4, 6 (a from {:.1} to {:.1} mm). \
          The derivation (docs/web3d.md) predicts why exchange should be weak near the centre: \
          a regular web has no cubic coupling between the two motions, f_n < f_in always, so an \
          in-plane swing meets no parametric resonance, and a normal swing reaches the in-plane \
          motion only through a quartic term, whose first tongue is at the ratio 1:2. \
          Raw results: [{prefix}web3d-passive.csv]({prefix}web3d-passive.csv), \
-         [{prefix}web3d-active.csv]({prefix}web3d-active.csv).\n",
+         [{prefix}web3d-active.csv]({prefix}web3d-active.csv), period by period \
+         [{prefix}web3d-active-growth.csv]({prefix}web3d-active-growth.csv).\n",
         sizes.passive_t_end,
         AMPLITUDES
             .iter()
@@ -534,6 +682,7 @@ fn markdown(sweep: &Web3dSweep, sizes: &Web3dSizes, prefix: &str) -> String {
         sizes.active_periods,
         ACTIVE_START * 1e3,
         ACTIVE_SEED * 1e6,
+        EXCITED_GROWTH,
         sizes.ratios,
         stretch_for_ratio(0.25) * 1e3,
         stretch_for_ratio(0.8) * 1e3,
@@ -572,7 +721,7 @@ fn markdown(sweep: &Web3dSweep, sizes: &Web3dSizes, prefix: &str) -> String {
     }
     let _ = writeln!(
         md,
-        "\n| N | largest in-plane growth (pumping) | at ratio | ratios with growth > {} | largest normal swing (mm) |\n|---|---|---|---|---|",
+        "\n| N | largest in-plane growth (pumping) | at ratio | ratios with growth > {} | largest normal swing (mm) | growth after {SHORT_PERIODS} periods, largest | take-off after (periods) | normal amplitude at take-off (mm) |\n|---|---|---|---|---|---|---|---|",
         EXCITED_GROWTH
     );
     for &n in &STRINGS {
@@ -582,13 +731,25 @@ fn markdown(sweep: &Web3dSweep, sizes: &Web3dSizes, prefix: &str) -> String {
         };
         let excited = cells.iter().filter(|c| c.growth > EXCITED_GROWTH).count();
         let swing = cells.iter().map(|c| c.normal_amplitude).fold(0.0, f64::max);
+        let short_growth = cells
+            .iter()
+            .map(|c| growth_after(c, SHORT_PERIODS))
+            .fold(0.0, f64::max);
+        let periods: Vec<f64> = cells.iter().filter_map(|c| c.takeoff_periods).collect();
+        let amplitudes: Vec<f64> = cells
+            .iter()
+            .filter_map(|c| c.takeoff_normal_amplitude.map(|a| a * 1e3))
+            .collect();
         let _ = writeln!(
             md,
-            "| {n} | {} | {:.3} | {excited} of {} | {:.0} |",
+            "| {n} | {} | {:.3} | {excited} of {} | {:.0} | {} | {} | {} |",
             short(best.growth),
             best.ratio,
             cells.len(),
-            swing * 1e3
+            swing * 1e3,
+            short(short_growth),
+            range(&periods, 1),
+            range(&amplitudes, 0)
         );
     }
     md.push('\n');
@@ -713,12 +874,29 @@ fn conclusion(sweep: &Web3dSweep) -> String {
         .iter()
         .filter(|c| c.growth > EXCITED_GROWTH)
         .collect();
+    let short_best = sweep
+        .active
+        .iter()
+        .map(|c| growth_after(c, SHORT_PERIODS))
+        .fold(0.0, f64::max);
+    let periods = sweep
+        .active
+        .iter()
+        .map(|c| c.history.len())
+        .max()
+        .unwrap_or(0);
+    let _ = write!(
+        text,
+        "over the first {SHORT_PERIODS} periods the seed grew at most {}-fold, ",
+        short(short_best)
+    );
     if excited.is_empty() {
         let best = sweep.active.iter().map(|c| c.growth).fold(0.0, f64::max);
         let _ = write!(
             text,
-            "pumping did not excite the in-plane motion on any web of the grid (the seed grew \
-             at most {}-fold, below the {}-fold called excited here). ",
+            "and in {periods} periods pumping did not excite the in-plane motion on any web \
+             of the grid (the seed grew at most {}-fold, below the {}-fold called excited \
+             here). ",
             short(best),
             EXCITED_GROWTH
         );
@@ -734,12 +912,63 @@ fn conclusion(sweep: &Web3dSweep) -> String {
         let (lo, hi) = excited.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), c| {
             (lo.min(c.ratio), hi.max(c.ratio))
         });
+        let takeoff: Vec<f64> = excited.iter().filter_map(|c| c.takeoff_periods).collect();
+        let amplitude: Vec<f64> = excited
+            .iter()
+            .filter_map(|c| c.takeoff_normal_amplitude)
+            .collect();
+        let best = excited
+            .iter()
+            .max_by(|a, b| a.growth.total_cmp(&b.growth))
+            .map_or(0.0, |c| c.growth);
+        // The first web's runs at the two ends of the grid (the webs agree, above).
+        let first: Vec<&ActiveCell> = sweep
+            .active
+            .iter()
+            .filter(|c| c.strings == STRINGS[0])
+            .collect();
+        let lowest = first
+            .iter()
+            .min_by(|a, b| a.ratio.total_cmp(&b.ratio))
+            .unwrap_or(&excited[0]);
+        let highest = first
+            .iter()
+            .max_by(|a, b| a.ratio.total_cmp(&b.ratio))
+            .unwrap_or(&excited[0]);
         let _ = write!(
             text,
-            "pumping excited the in-plane motion (seed grown more than {}-fold) \
-             in some runs ({}), at linear ratios between {lo:.3} and {hi:.3}. ",
+            "but run for {periods} periods the in-plane motion takes off (seed grown more than \
+             {}-fold) in {} of {} runs ({}), at linear ratios between {lo:.3} and {hi:.3}: \
+             after {} periods (median {:.1}), once the pumped normal swing has reached \
+             {} m (median {:.2} m), far beyond the strands' length ℓ₀ = {} m. From there \
+             the in-plane motion grows by orders of magnitude, to {}-fold the seed: a swing \
+             that large is outside the small-amplitude argument. At the lowest ratio, {:.3}, \
+             it took off after {} periods at {} m; at the highest, {:.3}, after {} periods \
+             at {} m. ",
             EXCITED_GROWTH,
-            per_n.join(", ")
+            excited.len(),
+            sweep.active.len(),
+            per_n.join(", "),
+            range(&takeoff, 1),
+            median(takeoff.clone()),
+            range(&amplitude, 2),
+            median(amplitude.clone()),
+            NATURAL_LENGTH,
+            short(best),
+            lowest.ratio,
+            lowest
+                .takeoff_periods
+                .map_or("no".into(), |p| format!("{p:.1}")),
+            lowest
+                .takeoff_normal_amplitude
+                .map_or("no".into(), |a| format!("{a:.2}")),
+            highest.ratio,
+            highest
+                .takeoff_periods
+                .map_or("no".into(), |p| format!("{p:.1}")),
+            highest
+                .takeoff_normal_amplitude
+                .map_or("no".into(), |a| format!("{a:.2}")),
         );
     }
     let failed_passive: Vec<&PassiveCell> = sweep.passive.iter().filter(|c| !c.completed).collect();
@@ -790,6 +1019,10 @@ pub fn run(out_dir: &Path, quick: bool) -> Result<String, io::Error> {
         passive_csv(&sweep.passive),
     )?;
     std::fs::write(out_dir.join("web3d-active.csv"), active_csv(&sweep.active))?;
+    std::fs::write(
+        out_dir.join("web3d-active-growth.csv"),
+        growth_csv(&sweep.active),
+    )?;
     figure(&out_dir.join("web3d-competition.png"), &sweep).map_err(io::Error::other)?;
     let prefix = out_dir
         .file_name()
@@ -817,6 +1050,23 @@ mod tests {
         );
         let active = std::fs::read_to_string(out.join("web3d-active.csv")).unwrap();
         assert_eq!(active.lines().count(), 1 + STRINGS.len() * sizes.ratios);
+        // Period by period: one row per linear normal period of every active run, and the
+        // largest of a run's rows is its whole-run growth.
+        let growth = std::fs::read_to_string(out.join("web3d-active-growth.csv")).unwrap();
+        let periods = sizes.active_periods as usize;
+        assert_eq!(
+            growth.lines().count(),
+            1 + STRINGS.len() * sizes.ratios * periods
+        );
+        let rows: Vec<f64> = growth
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+            .collect();
+        for (run, line) in rows.chunks(periods).zip(active.lines().skip(1)) {
+            let whole: f64 = line.split(',').nth(3).unwrap().parse().unwrap();
+            assert_eq!(run.iter().copied().fold(0.0, f64::max), whole, "{line}");
+        }
         assert!(md.contains("(web3d/web3d-competition.png)"));
         assert!(md.contains("What the data support"));
         // Every share is a share, and no seed vanishes.
@@ -863,9 +1113,9 @@ mod tests {
             })
             .collect();
         // The webs' nonlinear in-plane terms differ, so their runs' shares do too.
-        let (lo, hi) = shares
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| (lo.min(s), hi.max(s)));
+        let (lo, hi) = shares.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &s| {
+            (lo.min(s), hi.max(s))
+        });
         assert!(hi / lo - 1.0 > 1e-6, "{shares:?}");
     }
 
