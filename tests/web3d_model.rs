@@ -826,3 +826,48 @@ fn the_sliding_posture_in_a_planar_web_is_asin_z_over_h() {
         "a state with a Filippov point under gravity"
     );
 }
+
+#[test]
+fn the_largest_strain_is_the_geometrys_prestrain_and_grows_along_the_normal() {
+    use webdyn::model::web3d_strain::{largest_strain, largest_strain_along};
+    use webdyn::trajectory::Web3dSample;
+    let (l0, h) = (0.17, 0.025);
+    for n in [3, 4, 6] {
+        for a in [0.03, 0.07, 0.176] {
+            let params = fixed_posture(n, a, 0.0);
+            // At rest the anchors are ℓ₀ + a out and the leg tips h: ℓ = ℓ₀ + a − h.
+            let x = params.linearise(0.0).equilibrium;
+            let rest = largest_strain(&params, x, 0.0);
+            assert!(
+                (rest - (a - h) / l0).abs() < 1e-12,
+                "N = {n}, a = {a}: {rest}"
+            );
+            // On the normal at height z with posture φ every strand has the same length
+            // √((ℓ₀ + a − h cos φ)² + (z − h sin φ)²) (docs/web3d.md's leg tip).
+            for (z, phi) in [(0.1, 0.0), (0.3, 30f64.to_radians()), (-0.2, 0.4)] {
+                let expected = ((l0 + a - h * phi.cos()).hypot(z - h * phi.sin()) - l0) / l0;
+                let got = largest_strain(&params, [0.0, 0.0, z], phi);
+                assert!((got - expected).abs() < 1e-12, "{got} vs {expected}");
+            }
+            // Moving the body straight away from anchor 0 lengthens strand 0 by exactly d
+            // and every other strand by less.
+            let u = params.leg_direction(0);
+            let d = 0.02;
+            let off = [x[0] - d * u[0], x[1] - d * u[1], 0.0];
+            assert!((largest_strain(&params, off, 0.0) - (a - h + d) / l0).abs() < 1e-12);
+            // Over samples: the largest, each with its posture.
+            let samples: Vec<Web3dSample> = [(0.1, 0.0), (0.3, 0.5), (0.05, 0.2)]
+                .iter()
+                .map(|&(z, phi)| Web3dSample {
+                    t: 0.0,
+                    position: [0.0, 0.0, z],
+                    velocity: [0.0; 3],
+                    phi,
+                    taut: n,
+                })
+                .collect();
+            let along = largest_strain_along(&params, &samples);
+            assert_eq!(along, largest_strain(&params, [0.0, 0.0, 0.3], 0.5));
+        }
+    }
+}

@@ -7,6 +7,7 @@ pub mod paper;
 pub mod shake;
 pub mod vibrate;
 pub mod web3d;
+pub mod web3d_strain;
 pub mod whirl;
 
 /// Eq. (2): tension k{ℓ − ℓ₀}₊ of a strand of stiffness k (N/m), natural length ℓ₀ and

@@ -17,6 +17,9 @@
 
 use super::plot::{self, Panel, Series, Style};
 use crate::model::web3d::{self, Web3dInitial, Web3dLinear, Web3dParams, Web3dStrategy};
+use crate::model::web3d_strain::{
+    MAJOR_AMPULLATE_BREAKING_STRAIN, largest_strain, largest_strain_along,
+};
 use crate::ode::OdeSettings;
 use crate::trajectory::Web3dSample;
 use rayon::prelude::*;
@@ -126,6 +129,8 @@ pub struct PassiveCell {
     pub transfer: f64,
     /// Strand slack/taut transitions during the run.
     pub slack_events: usize,
+    /// Largest strand strain (ℓ − ℓ₀)/ℓ₀ over the run's samples.
+    pub largest_strain: f64,
     /// Time the run reached, s (its end time unless the solver failed).
     pub t_reached: f64,
     /// Whether the run reached its end time.
@@ -154,6 +159,18 @@ pub struct ActiveCell {
     /// Largest normal excursion before the take-off, m: the normal amplitude at which the
     /// in-plane motion takes off.
     pub takeoff_normal_amplitude: Option<f64>,
+    /// Largest strand strain (ℓ − ℓ₀)/ℓ₀ over the run's samples.
+    pub largest_strain: f64,
+    /// Largest strand strain before the take-off.
+    pub takeoff_strain: Option<f64>,
+    /// Linear normal periods before a strand's strain first exceeded the breaking strain
+    /// of major ampullate silk (0 if it does at the start); `None` if it never did.
+    pub breaking_periods: Option<f64>,
+    /// Largest normal excursion before the breaking strain was first exceeded, m.
+    pub breaking_normal_amplitude: Option<f64>,
+    /// Largest in-plane displacement over the seed before the breaking strain was first
+    /// exceeded: how far the in-plane motion grew while the silk would hold.
+    pub breaking_growth: Option<f64>,
     /// Per linear normal period k = 1, 2, …: (largest in-plane displacement over the seed,
     /// largest normal excursion in m) within the k-th period.
     pub history: Vec<(f64, f64)>,
@@ -263,6 +280,7 @@ fn passive(n: usize, ratio: f64, start: Start, amplitude: f64, t_end: f64) -> Pa
         amplitude,
         transfer: largest_share(&lin, &run, start == Start::Normal),
         slack_events: run.slack_events,
+        largest_strain: largest_strain_along(&params, &run.trajectory.samples),
         t_reached: run.trajectory.samples.last().map_or(0.0, |s| s.t),
         completed: !run.trajectory.failed(),
     }
@@ -294,6 +312,9 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
     let mut history: Vec<(f64, f64)> = Vec::new();
     let mut normal_so_far: f64 = 0.0;
     let mut takeoff = None;
+    let mut strain_so_far = f64::NEG_INFINITY;
+    let mut in_plane_so_far: f64 = 0.0;
+    let mut breaking = None;
     for s in samples {
         let k = ((s.t / period).ceil() as usize).max(1);
         if history.len() < k {
@@ -303,8 +324,13 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
         let window = &mut history[k - 1];
         *window = (window.0.max(d / ACTIVE_SEED), window.1.max(z));
         normal_so_far = normal_so_far.max(z);
+        in_plane_so_far = in_plane_so_far.max(d);
+        strain_so_far = strain_so_far.max(largest_strain(&params, s.position, s.phi));
         if takeoff.is_none() && d > EXCITED_GROWTH * ACTIVE_SEED {
-            takeoff = Some((s.t / period, normal_so_far));
+            takeoff = Some((s.t / period, normal_so_far, strain_so_far));
+        }
+        if breaking.is_none() && strain_so_far > MAJOR_AMPULLATE_BREAKING_STRAIN {
+            breaking = Some((s.t / period, normal_so_far, in_plane_so_far / ACTIVE_SEED));
         }
     }
     ActiveCell {
@@ -326,6 +352,11 @@ fn active(n: usize, ratio: f64, periods: f64) -> ActiveCell {
         normal_amplitude: normal,
         takeoff_periods: takeoff.map(|t| t.0),
         takeoff_normal_amplitude: takeoff.map(|t| t.1),
+        largest_strain: strain_so_far,
+        takeoff_strain: takeoff.map(|t| t.2),
+        breaking_periods: breaking.map(|b| b.0),
+        breaking_normal_amplitude: breaking.map(|b| b.1),
+        breaking_growth: breaking.map(|b| b.2),
         history,
         t_reached: samples.last().map_or(0.0, |s| s.t),
         completed: !run.trajectory.failed(),
@@ -371,12 +402,12 @@ pub fn sweep(sizes: &Web3dSizes) -> Web3dSweep {
 
 fn passive_csv(cells: &[PassiveCell]) -> String {
     let mut out = String::from(
-        "strings,stretch,ratio,start,amplitude,largest_other_share,slack_events,t_reached,completed\n",
+        "strings,stretch,ratio,start,amplitude,largest_other_share,slack_events,largest_strain,past_breaking_strain,t_reached,completed\n",
     );
     for c in cells {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             c.strings,
             c.stretch,
             c.ratio,
@@ -384,6 +415,8 @@ fn passive_csv(cells: &[PassiveCell]) -> String {
             c.amplitude,
             c.transfer,
             c.slack_events,
+            c.largest_strain,
+            u8::from(c.largest_strain > MAJOR_AMPULLATE_BREAKING_STRAIN),
             c.t_reached,
             u8::from(c.completed)
         );
@@ -398,12 +431,12 @@ fn optional(x: Option<f64>) -> String {
 
 fn active_csv(cells: &[ActiveCell]) -> String {
     let mut out = String::from(
-        "strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude,takeoff_periods,takeoff_normal_amplitude,t_reached,completed\n",
+        "strings,stretch,ratio,in_plane_growth,in_plane_share,normal_amplitude,takeoff_periods,takeoff_normal_amplitude,takeoff_strain,largest_strain,past_breaking_strain,breaking_periods,breaking_normal_amplitude,breaking_growth,t_reached,completed\n",
     );
     for c in cells {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             c.strings,
             c.stretch,
             c.ratio,
@@ -412,6 +445,12 @@ fn active_csv(cells: &[ActiveCell]) -> String {
             c.normal_amplitude,
             optional(c.takeoff_periods),
             optional(c.takeoff_normal_amplitude),
+            optional(c.takeoff_strain),
+            c.largest_strain,
+            u8::from(c.largest_strain > MAJOR_AMPULLATE_BREAKING_STRAIN),
+            optional(c.breaking_periods),
+            optional(c.breaking_normal_amplitude),
+            optional(c.breaking_growth),
             c.t_reached,
             u8::from(c.completed)
         );
@@ -971,6 +1010,7 @@ fn conclusion(sweep: &Web3dSweep) -> String {
                 .map_or("no".into(), |a| format!("{a:.2}")),
         );
     }
+    text.push_str(&strain_conclusion(sweep));
     let failed_passive: Vec<&PassiveCell> = sweep.passive.iter().filter(|c| !c.completed).collect();
     let failed_active = sweep.active.iter().filter(|c| !c.completed).count();
     if failed_passive.is_empty() && failed_active == 0 {
@@ -1000,6 +1040,125 @@ fn conclusion(sweep: &Web3dSweep) -> String {
          model; they locate where exchange happens on \
          this grid and do not measure how likely it is from arbitrary starts.\n",
     );
+    text
+}
+
+/// The strains the runs reach against the breaking strain of radial silk.
+fn strain_conclusion(sweep: &Web3dSweep) -> String {
+    let breaking = MAJOR_AMPULLATE_BREAKING_STRAIN;
+    let mut text = String::new();
+    // The prestrain at rest of each web of the grid, from the model's geometry.
+    let mut rest: Vec<(f64, f64)> = sweep
+        .active
+        .iter()
+        .filter(|c| c.strings == STRINGS[0])
+        .map(|c| {
+            let params = web(c.strings, c.stretch, Web3dStrategy::None);
+            let x = params.linearise(0.0).equilibrium;
+            (c.ratio, largest_strain(&params, x, 0.0))
+        })
+        .collect();
+    rest.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (Some(first), Some(last)) = (rest.first(), rest.last()) else {
+        return text;
+    };
+    let broken_at_rest: Vec<&(f64, f64)> = rest.iter().filter(|r| r.1 > breaking).collect();
+    let _ = write!(
+        text,
+        "Strains: at rest the strands carry the prestrain (a − h)/ℓ₀, from {:.3} (ratio {:.3}) \
+         to {:.3} (ratio {:.3}) on this grid; the breaking strain of major ampullate (radial) \
+         silk is {breaking} (Araneus diadematus, Gosline et al. 1999, J. Exp. Biol. 202:3295), \
+         which the prestrain alone exceeds at {} of {} ratios{}. ",
+        first.1,
+        first.0,
+        last.1,
+        last.0,
+        broken_at_rest.len(),
+        rest.len(),
+        broken_at_rest
+            .first()
+            .map_or(String::new(), |r| format!(" (from ratio {:.3} up)", r.0)),
+    );
+    let passive_max = sweep
+        .passive
+        .iter()
+        .map(|c| c.largest_strain)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let passive_past = sweep
+        .passive
+        .iter()
+        .filter(|c| c.largest_strain > breaking)
+        .count();
+    let active_max = sweep
+        .active
+        .iter()
+        .map(|c| c.largest_strain)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let active_past = sweep
+        .active
+        .iter()
+        .filter(|c| c.largest_strain > breaking)
+        .count();
+    let _ = write!(
+        text,
+        "The passive runs reach strains up to {:.3} ({passive_past} of {} pass {breaking}); \
+         the active runs up to {:.2} ({active_past} of {} pass it). ",
+        passive_max,
+        sweep.passive.len(),
+        active_max,
+        sweep.active.len()
+    );
+    // The active runs that start within the silk's strain: when do they pass it, and how far
+    // had the in-plane motion grown by then?
+    let intact: Vec<&ActiveCell> = sweep
+        .active
+        .iter()
+        .filter(|c| c.breaking_periods.is_some_and(|p| p > 0.0))
+        .collect();
+    if !intact.is_empty() {
+        let periods: Vec<f64> = intact.iter().filter_map(|c| c.breaking_periods).collect();
+        let amplitude: Vec<f64> = intact
+            .iter()
+            .filter_map(|c| c.breaking_normal_amplitude)
+            .collect();
+        let growth = intact
+            .iter()
+            .filter_map(|c| c.breaking_growth)
+            .fold(0.0, f64::max);
+        let taken_off = intact
+            .iter()
+            .filter(|c| c.breaking_growth.is_some_and(|g| g > EXCITED_GROWTH))
+            .count();
+        let _ = write!(
+            text,
+            "Of the {} active runs that start below the breaking strain, the pump takes a strand \
+             past it after {} periods, at normal swings of {} m, when the in-plane seed had \
+             grown at most {}-fold: {}. ",
+            intact.len(),
+            range(&periods, 1),
+            range(&amplitude, 3),
+            short(growth),
+            if taken_off == 0 {
+                "within the strains a radial survives, pumping does not excite the in-plane \
+                 motion on this grid"
+                    .to_string()
+            } else {
+                format!("in {taken_off} of them the in-plane motion had already taken off")
+            }
+        );
+    }
+    let takeoff: Vec<f64> = sweep
+        .active
+        .iter()
+        .filter_map(|c| c.takeoff_strain)
+        .collect();
+    if !takeoff.is_empty() {
+        let _ = write!(
+            text,
+            "At the take-off the largest strain so far is {}. ",
+            range(&takeoff, 2)
+        );
+    }
     text
 }
 
@@ -1073,6 +1232,22 @@ mod tests {
         for line in passive.lines().skip(1) {
             let share: f64 = line.split(',').nth(5).unwrap().parse().unwrap();
             assert!((0.5 * SEED_FRACTION..=1.0).contains(&share), "{line}");
+        }
+        // Every run's largest strain is at least the web's prestrain (a − h)/ℓ₀ at rest,
+        // and the breaking mark says whether it passes major ampullate silk's.
+        for (line, strain_column) in passive
+            .lines()
+            .skip(1)
+            .map(|l| (l, 7))
+            .chain(active.lines().skip(1).map(|l| (l, 9)))
+        {
+            let fields: Vec<&str> = line.split(',').collect();
+            let stretch: f64 = fields[1].parse().unwrap();
+            let strain: f64 = fields[strain_column].parse().unwrap();
+            let prestrain = (stretch - LEG) / NATURAL_LENGTH;
+            assert!(strain >= prestrain - 1e-12, "{line}");
+            let past = fields[strain_column + 1] == "1";
+            assert_eq!(past, strain > MAJOR_AMPULLATE_BREAKING_STRAIN, "{line}");
         }
     }
 
