@@ -76,7 +76,8 @@ impl Web3dSizes {
             ratios: 16,
             passive_t_end: 10.0,
             // 64 periods: long enough that the in-plane motion takes off (grows more than
-            // EXCITED_GROWTH-fold) on every web of the grid; 48 runs cost ~10 s of CPU.
+            // EXCITED_GROWTH-fold) on every web of the grid; one run costs 0.02 s (ratio 0.8)
+            // to 0.19 s (0.25) on one core, measured.
             active_periods: 64.0,
         }
     }
