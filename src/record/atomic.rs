@@ -263,7 +263,11 @@ pub fn check_writable(target: &Path) -> io::Result<()> {
             format!("{} is not a folder", folder.display()),
         ));
     }
-    let probe = folder.join(format!(".webdyn-probe-{}", std::process::id()));
+    // Unique per call, not only per process: two threads checking one folder at once (two
+    // reports into one parent folder) must not meet on one probe (`create_new` would fail).
+    static PROBES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = PROBES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let probe = folder.join(format!(".webdyn-probe-{}-{n}", std::process::id()));
     fs::OpenOptions::new()
         .write(true)
         .create_new(true)
