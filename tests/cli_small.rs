@@ -64,13 +64,19 @@ fn the_version_names_the_commit_and_the_rerun_version() {
     let at = lock.find("name = \"rerun\"\nversion = \"").unwrap()
         + "name = \"rerun\"\nversion = \"".len();
     let rerun = &lock[at..at + lock[at..].find('"').unwrap()];
-    let commit = Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .current_dir(root)
-        .output()
+    // A commit given to the build in the environment wins over git's (build.rs).
+    let given = std::env::var("WEBDYN_GIT_COMMIT")
         .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+        .filter(|c| !c.is_empty());
+    let commit = given.or_else(|| {
+        Command::new("git")
+            .args(["rev-parse", "--short=12", "HEAD"])
+            .current_dir(root)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    });
     for exe in [
         env!("CARGO_BIN_EXE_whirl"),
         env!("CARGO_BIN_EXE_shake"),
