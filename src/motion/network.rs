@@ -505,9 +505,12 @@ impl View<NetworkSample> for NetworkScene {
         }
     }
     fn series_names(&self) -> Vec<String> {
+        // `kinetic_energy`, not `energy/kinetic`: a series is a field of the MCAP's state
+        // message, and `energy` cannot be both the total's number and a group's object
+        // (the message had the key twice and Foxglove's plot of the total found an object).
         vec![
             "energy".to_string(),
-            "energy/kinetic".to_string(),
+            "kinetic_energy".to_string(),
             "tension/largest".to_string(),
         ]
     }
