@@ -475,12 +475,11 @@ fn check_layout_against(layout: &serde_json::Value, bytes: &[u8]) {
     assert!(plotted >= 3, "{plotted} plotted series");
 }
 
-/// The Foxglove layouts shipped in docs/foxglove/ are the ones the default runs give
-/// (`WEBDYN_UPDATE_LAYOUTS=1` rewrites them): panels and plotted paths of that motion's
-/// file, the camera framing its scene.
+/// The Foxglove layouts of the three motions' runs, both solvers: panels and plotted paths
+/// of that motion's file, the camera framing its scene. (tests/foxglove_layout.rs checks
+/// the layouts the commands write, for every solver choice, and the shipped ones.)
 #[test]
-fn docs_foxglove_layouts_are_those_of_the_default_runs() {
-    let docs = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/foxglove");
+fn foxglove_layouts_frame_the_scene_and_name_the_files_paths() {
     let dir = tempfile::tempdir().unwrap();
     let check = |command: &str, bytes: &[u8], layout: serde_json::Value, scale: f64| {
         check_layout_against(&layout, bytes);
@@ -491,24 +490,6 @@ fn docs_foxglove_layouts_are_those_of_the_default_runs() {
         assert!(
             distance > scale && distance < 10.0 * scale,
             "{command}: camera at {distance} m for a scene of {scale} m"
-        );
-        let file = docs.join(format!("{command}.json"));
-        let text = serde_json::to_string_pretty(&layout).unwrap() + "\n";
-        if std::env::var("WEBDYN_UPDATE_LAYOUTS").as_deref() == Ok("1") {
-            std::fs::create_dir_all(&docs).unwrap();
-            std::fs::write(&file, &text).unwrap();
-        }
-        let shipped = std::fs::read_to_string(&file).unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (WEBDYN_UPDATE_LAYOUTS=1 writes it)",
-                file.display()
-            )
-        });
-        assert_eq!(
-            serde_json::from_str::<serde_json::Value>(&shipped).unwrap(),
-            layout,
-            "{} is stale: WEBDYN_UPDATE_LAYOUTS=1 cargo test --release --test record_mcap",
-            file.display()
         );
     };
 

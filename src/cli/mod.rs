@@ -67,8 +67,13 @@ pub struct CommonArgs {
     /// Write the MCAP recording to FILE [default: recordings/<command>-<case>.mcap].
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+    /// Write a Foxglove layout for this run's MCAP file to FILE (JSON, for Foxglove's
+    /// Layouts → Import from file): the 3D scene and plots of exactly the topics and series
+    /// the run's file has, whatever its solvers and strands.
+    #[arg(long, value_name = "FILE")]
+    pub foxglove_layout: Option<PathBuf>,
     /// Write no recording files (a live viewer from --spawn/--connect still gets the run).
-    #[arg(long, conflicts_with_all = ["rrd", "mcap"])]
+    #[arg(long, conflicts_with_all = ["rrd", "mcap", "foxglove_layout"])]
     pub no_record: bool,
     /// Spawn a Rerun viewer (`rerun` from PATH) and stream the run to it as well.
     #[arg(long, conflicts_with = "connect")]
@@ -157,6 +162,7 @@ impl CommonArgs {
             ("--csv", &self.csv),
             ("--rrd", &self.rrd),
             ("--mcap", &self.mcap),
+            ("--foxglove-layout", &self.foxglove_layout),
         ] {
             if let Some(path) = given {
                 check_folder_exists(flag, path)?;
@@ -186,6 +192,10 @@ impl CommonArgs {
         }
         outputs.extend(options.rrd.iter().map(|p| ("--rrd", p.clone())));
         outputs.extend(options.mcap.iter().map(|p| ("--mcap", p.clone())));
+        if let Some(path) = &self.foxglove_layout {
+            check_output("--foxglove-layout", path)?;
+            outputs.push(("--foxglove-layout", path.clone()));
+        }
         check_distinct(&outputs)?;
         if outputs.iter().any(|(_, p)| record::is_stdout(p)) {
             OUTPUT_ON_STDOUT.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -365,6 +375,7 @@ pub fn run_with<M: Motion>(
     if let Some(recorded) = recorded {
         written.push(report_recordings(&options, recorded));
     }
+    written.push(write_foxglove_layout(args, scene, &runs));
     written.into_iter().collect::<Result<Vec<()>, _>>()?;
     for outcome in runs.outcomes() {
         failure(&outcome.trajectory)?;
@@ -577,6 +588,37 @@ fn report_recordings(
     for path in [&options.rrd, &options.mcap].into_iter().flatten() {
         say(&format!("wrote {}\n", path.display()));
     }
+    Ok(())
+}
+
+/// Write the Foxglove layout if asked for (`--foxglove-layout`), of the runs as the MCAP
+/// file has them: the ODE's as the reference (the engine's when it ran alone), the
+/// engine's beside it.
+fn write_foxglove_layout<M: Motion>(
+    args: &CommonArgs,
+    scene: &M,
+    runs: &motion::Runs<M::Sample>,
+) -> Result<(), CliError> {
+    let Some(path) = &args.foxglove_layout else {
+        return Ok(());
+    };
+    let (reference, engine) = match (&runs.ode, &runs.engine) {
+        (Some(ode), engine) => (ode, engine.as_ref()),
+        (None, Some(engine)) => (engine, None),
+        (None, None) => return Ok(()),
+    };
+    let run = record::RecordedRun {
+        view: scene,
+        ode: &reference.trajectory,
+        engine: engine.map(|e| &e.trajectory),
+    };
+    record::mcap::write_foxglove_layout(path, &run).map_err(|e| {
+        CliError::RunFailed(format!(
+            "--foxglove-layout {}: writing failed: {e}",
+            path.display()
+        ))
+    })?;
+    say(&format!("wrote {}\n", path.display()));
     Ok(())
 }
 

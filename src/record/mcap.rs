@@ -27,7 +27,8 @@
 //! `mcap/`: `time.rs` (simulated times as log times and stamps), `entities.rs` (the 3D
 //! scene's Foxglove messages), `wire.rs` (their protobuf bytes, written directly),
 //! `json.rs` (the state and error messages and their JSON schemas) and
-//! `foxglove_layout.rs` (the layout file, [`foxglove_layout`]).
+//! `foxglove_layout.rs` (the layout file, [`foxglove_layout`], written by
+//! [`write_foxglove_layout`] for `--foxglove-layout`).
 
 use super::atomic::AtomicFile;
 use super::error::RecordError;
@@ -57,7 +58,7 @@ mod json;
 mod time;
 mod wire;
 
-pub use foxglove_layout::foxglove_layout;
+pub use foxglove_layout::{foxglove_layout, foxglove_layout_text, write_foxglove_layout};
 
 /// The frame every scene entity is drawn in.
 pub const WORLD_FRAME: &str = "world";

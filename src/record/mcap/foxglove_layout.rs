@@ -1,11 +1,35 @@
 //! The Foxglove layout file of a recording (*Import layout*): the 3D panel framed on the
-//! scene and the plots the Rerun layout has.
+//! scene and the plots the Rerun layout has, made for one run from the solvers it ran and
+//! the series its drawing has, so that every topic and message path it names is one of
+//! that run's MCAP file (`--foxglove-layout`; docs/foxglove/ holds those of the default
+//! runs, made by the same function).
 
 use super::WORLD_FRAME;
+use crate::record::atomic::write_atomic;
+use crate::record::error::RecordError;
 use crate::record::layout::{PlotLine, plots};
 use crate::record::run::RecordedRun;
 use crate::trajectory::Sample;
 use serde_json::{Map, Value, json};
+use std::path::Path;
+
+/// The text of the layout file of `run`: [`foxglove_layout`] as indented JSON ending in a
+/// newline — what `--foxglove-layout` writes and docs/foxglove/ ships.
+pub fn foxglove_layout_text<S: Sample>(run: &RecordedRun<S>) -> String {
+    serde_json::to_string_pretty(&foxglove_layout(run)).expect("a layout serialises") + "\n"
+}
+
+/// Write the layout file of `run` ([`foxglove_layout_text`]) to `path` atomically (a
+/// reader never sees half a layout).
+pub fn write_foxglove_layout<S: Sample>(
+    path: &Path,
+    run: &RecordedRun<S>,
+) -> Result<(), RecordError> {
+    write_atomic(path, foxglove_layout_text(run).as_bytes()).map_err(|source| RecordError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
 
 /// A Foxglove layout for the recordings of `run` (Foxglove's *Import layout* file): a 3D
 /// panel in the display frame `world` showing every scene topic, its camera aimed at the
