@@ -1,6 +1,7 @@
 //! What one solver run produced — the same type from the reduced ODEs and from the engine:
 //! the trajectory, the solver's own statistics, and the discrete events of the run
-//! (posture switches, halts, touches of the web, strands going slack or taut).
+//! (posture switches, halts, touches of the web, strands going slack or taut, threads
+//! breaking).
 
 use crate::trajectory::{Sample, Trajectory};
 
@@ -52,6 +53,9 @@ pub enum Event {
         /// Index of the strand.
         strand: usize,
     },
+    /// A web thread broke: its segment past its kind's breaking strain was removed
+    /// (`network`; [`crate::model::network::breaking`]).
+    Break(crate::model::network::Break),
 }
 
 /// A switch of the leg angle at a turning point of the out-of-plane velocity (§3.1; the
@@ -89,6 +93,7 @@ impl Event {
             Event::Switch(s) => s.t,
             Event::Halt { t, .. } | Event::Strand { t, .. } => *t,
             Event::Contact(c) => c.start,
+            Event::Break(b) => b.t,
         }
     }
 }
@@ -134,6 +139,17 @@ impl<S: Sample> Outcome<S> {
             .iter()
             .filter_map(|e| match e {
                 Event::Contact(c) => Some(*c),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The threads that broke, in time order.
+    pub fn breaks(&self) -> Vec<crate::model::network::Break> {
+        self.events
+            .iter()
+            .filter_map(|e| match e {
+                Event::Break(b) => Some(*b),
                 _ => None,
             })
             .collect()

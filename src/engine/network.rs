@@ -9,8 +9,20 @@
 //!
 //! The leapfrog start is every body's, not only the spider's: each stored velocity is set to
 //! v(0) − (dt/2) a(0), which makes rapier's kick-drift step Störmer–Verlet for the whole web
-//! (docs/validation.md). Only eq. (2)'s linear law without internal damping or drag is a
-//! [`Strand`]: other silks are refused by [`unavailable`].
+//! (docs/validation.md).
+//!
+//! **Silk.** A segment of eq. (2)'s linear law without internal damping or drag is a
+//! [`Strand`] (k = EA/ℓ₀). Any other silk — a stress–strain curve, Kelvin–Voigt damping, air
+//! drag — is applied the same way, as external forces measured before every step, but from
+//! the model's own segment force ([`BeadModel::segment_force`]: rapier's joint damping is a
+//! relative-velocity damping of a joint, not Kelvin–Voigt's along one segment, and it has no
+//! drag). The velocities those forces need are the half-step form's estimate of v(t):
+//! rapier stores v(t − dt/2) after a step, and v(t) ≈ v(t − dt/2) + (dt/2) a with the last
+//! step's acceleration, an O(dt²) error as the reference's predicted velocity
+//! ([`crate::model::network::dynamics`]). Force histories at nodes are added at the start
+//! of each step at its time; threads whose silk has a breaking strain break after a step
+//! with the model's rule ([`crate::model::network::breaking`]): the segment's force is no
+//! longer applied, and the break is an event.
 //!
 //! [`Strand`]: super::strand::Strand
 
@@ -21,6 +33,7 @@ use crate::feed::SampleFeed;
 use crate::model::network::BeadModel;
 use crate::model::network::RigidSpider;
 use crate::model::network::dynamics::{Postures, State};
+use crate::model::network::loads::ForceHistory;
 use crate::model::network::silk::SilkLaw;
 use crate::model::web3d::Web3dStrategy;
 use crate::outcome::Outcome;
@@ -34,22 +47,19 @@ use std::sync::Arc;
 /// keeps rapier's mass properties well-formed).
 const BEAD_RADIUS: f64 = 1e-4;
 
-/// Why the engine cannot run this bead system, if so: a silk that is not eq. (2)'s linear,
-/// undamped, drag-free law (the engine's strand is that law only), or a turning spider.
+/// Why the engine cannot run this bead system, if so: a turning spider (every silk runs).
 pub fn unavailable(model: &BeadModel) -> Option<&'static str> {
-    if model
-        .silks
-        .iter()
-        .any(|s| !matches!(s.law, SilkLaw::Linear) || s.damping > 0.0 || s.drag > 0.0)
-    {
-        return Some(
-            "the engine's strands are eq. (2)'s linear law without damping or drag; this web's silk has a stress–strain curve, damping or drag",
-        );
-    }
     if model.dofs.turning {
         return Some("the engine's spider translates only; this spider turns (inertia given)");
     }
     None
+}
+
+/// Whether segment s's silk is more than eq. (2)'s linear undamped, drag-free law (its force
+/// then comes from the model's segment force, not from a [`super::strand::Strand`]).
+fn beyond_strand(model: &BeadModel, s: usize) -> bool {
+    let silk = model.silk(s);
+    !matches!(silk.law, SilkLaw::Linear) || silk.damping > 0.0 || silk.drag > 0.0
 }
 
 /// Run the bead system from `start` to `t_end`, sampling every `sample_dt`, handing every
@@ -77,8 +87,33 @@ pub fn run_switching(
     settings: &EngineSettings,
     feed: Option<&SampleFeed<NetworkSample>>,
 ) -> Outcome<NetworkSample> {
+    run_acted(
+        model,
+        start,
+        postures,
+        &[],
+        t_end,
+        sample_dt,
+        settings,
+        feed,
+    )
+}
+
+/// [`run_switching`] with force histories at nodes (`loads`), as the reference's
+/// [`crate::model::network::dynamics::solve_acted`]; threads break as there.
+#[allow(clippy::too_many_arguments)]
+pub fn run_acted(
+    model: &BeadModel,
+    start: &State,
+    postures: Option<&Postures>,
+    loads: &[ForceHistory],
+    t_end: f64,
+    sample_dt: f64,
+    settings: &EngineSettings,
+    feed: Option<&SampleFeed<NetworkSample>>,
+) -> Outcome<NetworkSample> {
     driver::run(t_end, sample_dt, settings, feed, |stepping| {
-        let mut world = NetworkWorld::new(model, start, stepping);
+        let mut world = NetworkWorld::new(model, start, stepping, loads);
         if let (Some(p), Some(r)) = (postures, model.rigid())
             && p.strategy != Web3dStrategy::None
         {
@@ -120,7 +155,8 @@ enum Place {
     Leg([f64; 3]),
 }
 
-struct NetworkWorld {
+struct NetworkWorld<'m> {
+    model: &'m BeadModel,
     world: PhysicsWorld,
     /// The spider's body (its node's bead, or the rigid body).
     spider: RigidBodyHandle,
@@ -136,6 +172,17 @@ struct NetworkWorld {
     leg_beads: Vec<usize>,
     switching: Option<Switching>,
     events: Vec<Event>,
+    /// The segments whose force is the model's ([`beyond_strand`]); their strands have
+    /// k = 0 and only locate their ends.
+    beyond: Vec<usize>,
+    /// Force histories at nodes.
+    loads: &'m [ForceHistory],
+    /// Which segments broke (only if a silk can break).
+    broken: Option<Vec<bool>>,
+    /// The broken segments' indices, for the samples.
+    broken_list: Arc<[usize]>,
+    /// Whether the model's segment forces need the bodies' velocities.
+    damps: bool,
 }
 
 fn body(
@@ -158,8 +205,13 @@ fn body(
     )
 }
 
-impl NetworkWorld {
-    fn new(model: &BeadModel, start: &State, stepping: Stepping) -> Self {
+impl<'m> NetworkWorld<'m> {
+    fn new(
+        model: &'m BeadModel,
+        start: &State,
+        stepping: Stepping,
+        loads: &'m [ForceHistory],
+    ) -> Self {
         let g = model.gravity;
         let mut world = super::world([g.x, g.y, g.z], stepping.dt, stepping.substeps);
         let config = &start.config;
@@ -222,7 +274,13 @@ impl NetworkWorld {
                     leg_ends.push((i, end, j));
                 }
             }
-            let mut builder = StrandBuilder::new(seg.ea / seg.natural_length, seg.natural_length);
+            // A segment beyond eq. (2)'s strand keeps a strand of k = 0 for its ends.
+            let k = if beyond_strand(model, i) {
+                0.0
+            } else {
+                seg.ea / seg.natural_length
+            };
+            let mut builder = StrandBuilder::new(k, seg.natural_length);
             builder = match end(places[a]) {
                 StrandEnd::World(x) => builder.world_anchor1(x),
                 StrandEnd::Body { body, local_anchor } => builder.body_anchor1(body, local_anchor),
@@ -233,11 +291,19 @@ impl NetworkWorld {
             };
             strands.insert(builder.build());
         }
-        strands.apply(&mut world.bodies);
         let leg_beads = model
             .rigid()
             .map_or_else(Vec::new, |r| r.legs.iter().map(|l| l.node).collect());
-        Self {
+        let beyond: Vec<usize> = (0..model.segments.len())
+            .filter(|&s| beyond_strand(model, s))
+            .collect();
+        let mut scene = Self {
+            model,
+            beyond,
+            loads,
+            broken: model.can_break().then(|| vec![false; model.segments.len()]),
+            broken_list: Arc::from([]),
+            damps: model.silks.iter().any(|s| s.damping > 0.0 || s.drag > 0.0),
             leg_ends,
             leg_beads,
             switching: None,
@@ -249,6 +315,118 @@ impl NetworkWorld {
             strands,
             stepping,
             phi: config.body.map_or(0.0, |p| p.posture),
+        };
+        scene.break_threads(0.0);
+        // The bodies' velocities are v(0) exactly here (the half-step start comes after).
+        scene.apply_forces(0.0, false);
+        scene
+    }
+
+    /// Where every bead is now, m.
+    fn bead_positions(&self) -> Vec<Vector> {
+        let spider = self.world.bodies[self.spider].translation();
+        self.places
+            .iter()
+            .map(|p| match *p {
+                Place::Fixed(x) => vector(x),
+                Place::Body(h, _) => self.world.bodies[h].translation(),
+                Place::Leg(offset) => spider + vector(offset),
+            })
+            .collect()
+    }
+
+    /// Every bead's velocity now, m/s: the stored one, plus (dt/2) a of the last applied
+    /// forces if `half_step` (rapier stores v(t − dt/2) after a step).
+    fn bead_velocities(&self, half_step: bool) -> Vec<Vector> {
+        let velocity = |h: RigidBodyHandle, m: f64| {
+            let v = self.world.bodies[h].linvel();
+            if half_step {
+                v + self.acceleration(h, m) * self.stepping.half
+            } else {
+                v
+            }
+        };
+        let spider = velocity(self.spider, self.spider_mass());
+        self.places
+            .iter()
+            .map(|p| match *p {
+                Place::Fixed(_) => Vector::ZERO,
+                Place::Body(h, m) => velocity(h, m),
+                Place::Leg(_) => spider,
+            })
+            .collect()
+    }
+
+    /// Break the threads stretched past their breaking strain at `t` (s), as the model's rule
+    /// says; their segments stop pulling.
+    fn break_threads(&mut self, t: f64) {
+        let Some(mut broken) = self.broken.take() else {
+            return;
+        };
+        let x = self.bead_positions();
+        let model = self.model;
+        let found = model.breaking(
+            t,
+            |s| {
+                let [a, b] = model.segments[s].ends;
+                (x[b] - x[a]).length()
+            },
+            &mut broken,
+        );
+        for b in &found {
+            self.strands.strands[b.segment].stiffness = 0.0;
+            self.events.push(Event::Break(*b));
+        }
+        if !found.is_empty() {
+            self.broken_list = (0..broken.len()).filter(|&s| broken[s]).collect();
+        }
+        self.broken = Some(broken);
+    }
+
+    /// The forces for the next step at time `t` (s): the strands', then the segments beyond
+    /// eq. (2)'s strand from the model (with the beads' velocities, the half-step estimate if
+    /// `half_step`), then the force histories.
+    fn apply_forces(&mut self, t: f64, half_step: bool) {
+        let needs_model = !self.beyond.is_empty() || !self.loads.is_empty();
+        let velocities = (needs_model && self.damps).then(|| self.bead_velocities(half_step));
+        self.strands.apply(&mut self.world.bodies);
+        if !needs_model {
+            return;
+        }
+        let x = self.bead_positions();
+        let n = |v: Vector| nalgebra::Vector3::new(v.x, v.y, v.z);
+        let mut force = vec![Vector::ZERO; self.places.len()];
+        let model = self.model;
+        for &s in &self.beyond {
+            if self.broken.as_ref().is_some_and(|b| b[s]) {
+                continue;
+            }
+            let [a, b] = model.segments[s].ends;
+            let v = velocities.as_ref().map(|v| (n(v[a]), n(v[b])));
+            let sf = model.segment_force(s, n(x[a]), n(x[b]), v);
+            if let Some(pull) = sf.pull {
+                let pull = vector(pull.into());
+                force[a] += pull;
+                force[b] -= pull;
+            }
+            if let Some((da, db)) = sf.drag {
+                force[a] -= vector(da.into());
+                force[b] -= vector(db.into());
+            }
+        }
+        for load in self.loads {
+            force[load.node] += vector(load.at(t).into());
+        }
+        for (bead, f) in force.into_iter().enumerate() {
+            if f == Vector::ZERO {
+                continue;
+            }
+            let handle = match self.places[bead] {
+                Place::Fixed(_) => continue,
+                Place::Body(h, _) => h,
+                Place::Leg(_) => self.spider,
+            };
+            self.world.bodies[handle].add_force(f, true);
         }
     }
 
@@ -260,7 +438,7 @@ impl NetworkWorld {
     /// Move the leg tips to posture `phi` (rad): the strands' ends at the tips and the
     /// gripped beads' places, then the forces, with every body's stored half-step velocity
     /// re-based on the new force so the step stays Störmer–Verlet across the switch.
-    fn switch_posture(&mut self, phi: f64) {
+    fn switch_posture(&mut self, phi: f64, t: f64) {
         let Some(s) = &self.switching else { return };
         let offsets: Vec<[f64; 3]> = (0..s.spider.legs.len())
             .map(|j| (s.orientation * s.spider.leg_vector(j, phi)).into())
@@ -286,7 +464,7 @@ impl NetworkWorld {
             self.places[bead] = Place::Leg(offsets[j]);
         }
         self.phi = phi;
-        self.strands.apply(&mut self.world.bodies);
+        self.apply_forces(t, true);
         let half = self.stepping.half;
         for (k, &(h, m)) in self.bodies.clone().iter().enumerate() {
             let after = self.acceleration(h, m);
@@ -304,7 +482,7 @@ impl NetworkWorld {
     }
 }
 
-impl EngineScene for NetworkWorld {
+impl EngineScene for NetworkWorld<'_> {
     type Sample = NetworkSample;
     fn world(&mut self) -> &mut PhysicsWorld {
         &mut self.world
@@ -327,7 +505,8 @@ impl EngineScene for NetworkWorld {
         }
     }
     fn after_step(&mut self, t: f64) {
-        self.strands.apply(&mut self.world.bodies);
+        self.break_threads(t);
+        self.apply_forces(t, true);
         let Some(s) = &self.switching else { return };
         let m = self.spider_mass();
         let v = self.world.bodies[self.spider].linvel()
@@ -344,7 +523,7 @@ impl EngineScene for NetworkWorld {
         }
         let before = self.phi;
         if after != before {
-            self.switch_posture(after);
+            self.switch_posture(after, t);
             self.events.push(Event::Switch(Switch {
                 t,
                 position: array(self.world.bodies[self.spider].translation()),
@@ -384,6 +563,7 @@ impl EngineScene for NetworkWorld {
             phi: self.phi,
             beads,
             bead_velocities,
+            broken: self.broken_list.clone(),
         }
     }
     fn finish(&mut self, _end: &RunEnd) -> Finish {

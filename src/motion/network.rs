@@ -223,13 +223,14 @@ impl Motion for NetworkScene {
     /// The reference integrator at [`NetworkScene::reference_dt`] (fixed step: the ODE
     /// tolerances do not apply).
     fn solve_ode(&self, settings: &OdeSettings) -> Outcome<NetworkSample> {
-        dynamics::solve_with(
+        dynamics::solve_acted(
             &self.model,
             &self.start,
             self.run.t_end,
             settings.sample_dt,
             self.reference_dt(),
             self.postures.as_ref(),
+            &self.loads,
         )
     }
     fn run_engine(
@@ -237,10 +238,11 @@ impl Motion for NetworkScene {
         settings: &EngineSettings,
         feed: Option<&SampleFeed<NetworkSample>>,
     ) -> Outcome<NetworkSample> {
-        engine::network::run_switching(
+        engine::network::run_acted(
             &self.model,
             &self.start,
             self.postures.as_ref(),
+            &self.loads,
             self.run.t_end,
             self.run.sample_dt,
             settings,
@@ -349,6 +351,14 @@ impl Motion for NetworkScene {
                 outcome.switches().len()
             );
         }
+        for b in outcome.breaks() {
+            let thread = &self.web.threads[b.thread];
+            let _ = writeln!(
+                out,
+                "  thread broke:                 t = {:.6e} s, thread {} ({}, nodes {}–{}), segment {}, strain {:.4}",
+                b.t, b.thread, thread.kind, thread.ends[0], thread.ends[1], b.segment, b.strain
+            );
+        }
         let _ = writeln!(
             out,
             "  energy drift:                 {:.2e} (relative to the energy above the equilibrium)",
@@ -448,6 +458,13 @@ impl View<NetworkSample> for NetworkScene {
                 out.push(param("leg_length", r.leg_length, "m"));
             }
         }
+        for (k, load) in self.loads.iter().enumerate() {
+            let j = load.impulse();
+            out.push(param(&format!("force{k}_node"), load.node as f64, ""));
+            out.push(param(&format!("force{k}_impulse_x"), j.x, "N·s"));
+            out.push(param(&format!("force{k}_impulse_y"), j.y, "N·s"));
+            out.push(param(&format!("force{k}_impulse_z"), j.z, "N·s"));
+        }
         if let Some((node, j)) = self.impulse {
             out.push(param("impulse_node", node as f64, ""));
             out.push(param("impulse_x", j[0], "N·s"));
@@ -477,7 +494,8 @@ impl View<NetworkSample> for NetworkScene {
             tension_unit: "N",
         }
     }
-    /// Every segment from its first bead to its second, with its tension (slack: zero).
+    /// Every segment from its first bead to its second, with its tension (slack: zero); a
+    /// broken segment is not drawn.
     fn pose(&self, s: &NetworkSample) -> Pose {
         let config = dynamics::sample_config(&self.model, s);
         let tensions = self.model.tensions(&config);
@@ -495,7 +513,9 @@ impl View<NetworkSample> for NetworkScene {
                 .segments
                 .iter()
                 .zip(tensions)
-                .map(|(seg, tension)| Strand {
+                .enumerate()
+                .filter(|(i, _)| s.broken.binary_search(i).is_err())
+                .map(|(_, (seg, tension))| Strand {
                     anchor: s.beads[seg.ends[0]],
                     end: s.beads[seg.ends[1]],
                     tension,
@@ -505,16 +525,30 @@ impl View<NetworkSample> for NetworkScene {
         }
     }
     fn series_names(&self) -> Vec<String> {
-        vec![
+        let mut names = vec![
             "energy".to_string(),
             "energy/kinetic".to_string(),
             "tension/largest".to_string(),
-        ]
+        ];
+        if self.model.can_break() {
+            names.push("threads/broken".to_string());
+        }
+        names
     }
     fn series(&self, s: &NetworkSample) -> Vec<f64> {
         let (k, v) = sample_energy(&self.model, s);
         let config = dynamics::sample_config(&self.model, s);
-        let largest = self.model.tensions(&config).into_iter().fold(0.0, f64::max);
-        vec![k + v - self.equilibrium_energy(), k, largest]
+        let tensions = self.model.tensions(&config);
+        let largest = tensions
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| s.broken.binary_search(i).is_err())
+            .map(|(_, t)| *t)
+            .fold(0.0, f64::max);
+        let mut out = vec![k + v - self.equilibrium_energy(), k, largest];
+        if self.model.can_break() {
+            out.push(s.broken.len() as f64);
+        }
+        out
     }
 }

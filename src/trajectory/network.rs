@@ -21,6 +21,9 @@ pub struct NetworkSample {
     pub beads: Arc<[[f64; 3]]>,
     /// Velocity of every bead, m/s, in the same order (for the energy and its drift).
     pub bead_velocities: Arc<[[f64; 3]]>,
+    /// The bead segments broken by then (indices into the model's segments, increasing;
+    /// empty while no thread broke): the drawing leaves them out.
+    pub broken: Arc<[usize]>,
 }
 
 impl Sample for NetworkSample {

@@ -29,10 +29,12 @@
 
 use super::beads::{BeadModel, Configuration};
 use super::forces::MassMatrix;
+use super::loads::{ForceHistory, add_loads};
 use crate::model::web3d::Web3dStrategy;
 use crate::outcome::{Event, Outcome, SolverStats, Switch};
 use crate::trajectory::{NetworkSample, RunEnd, Solver, Trajectory};
 use nalgebra::Vector3;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The reference integrator's step as a fraction of the stability limit 2/ω_bound: ω_bound
@@ -241,7 +243,15 @@ pub fn apply_impulse(
     Ok(())
 }
 
-/// Generalized acceleration M⁻¹ Q(q, q̇) (velocities used only if a silk damps).
+/// What acts on the web during a run besides its own forces: force histories at nodes, and
+/// the segments broken so far.
+#[derive(Debug, Clone, Copy)]
+struct Acting<'a> {
+    loads: &'a [ForceHistory],
+    broken: Option<&'a [bool]>,
+}
+
+/// Generalized acceleration M⁻¹ Q(q, q̇, t) (velocities used only if a silk damps).
 fn acceleration(
     model: &BeadModel,
     config: &Configuration,
@@ -249,8 +259,33 @@ fn acceleration(
     inverse: &[f64],
     damps: bool,
 ) -> Vec<f64> {
+    acceleration_at(
+        model,
+        config,
+        velocity,
+        inverse,
+        damps,
+        0.0,
+        Acting {
+            loads: &[],
+            broken: None,
+        },
+    )
+}
+
+/// [`acceleration`] at time `t` (s) with the force histories and broken segments of `acting`.
+fn acceleration_at(
+    model: &BeadModel,
+    config: &Configuration,
+    velocity: &[f64],
+    inverse: &[f64],
+    damps: bool,
+    t: f64,
+    acting: Acting,
+) -> Vec<f64> {
     let bead_velocities = damps.then(|| model.bead_velocities(config, velocity));
-    let forces = model.bead_forces(config, bead_velocities.as_deref());
+    let mut forces = model.intact_bead_forces(config, bead_velocities.as_deref(), acting.broken);
+    add_loads(&mut forces, acting.loads, t);
     let mut q = model.generalized_force(config, &forces);
     for (a, w) in q.iter_mut().zip(inverse) {
         *a *= w;
@@ -258,8 +293,18 @@ fn acceleration(
     q
 }
 
+/// Indices of the segments marked broken, increasing.
+fn broken_list(broken: &[bool]) -> Arc<[usize]> {
+    (0..broken.len()).filter(|&s| broken[s]).collect()
+}
+
 /// The sample of `state` at `t`: the spider's position and velocity, every bead's position.
 pub fn sample(model: &BeadModel, state: &State, t: f64) -> NetworkSample {
+    sample_broken(model, state, t, Arc::from([]))
+}
+
+/// [`sample`] with the segments broken by `t`.
+fn sample_broken(model: &BeadModel, state: &State, t: f64, broken: Arc<[usize]>) -> NetworkSample {
     let (position, velocity) = match (spider_dof(model), model.spider_bead()) {
         (Some(d), Some(b)) => (
             state.config.beads[b],
@@ -285,6 +330,7 @@ pub fn sample(model: &BeadModel, state: &State, t: f64) -> NetworkSample {
             .iter()
             .map(|v| (*v).into())
             .collect(),
+        broken,
     }
 }
 
@@ -312,6 +358,22 @@ pub fn solve_with(
     dt: f64,
     postures: Option<&Postures>,
 ) -> Outcome<NetworkSample> {
+    solve_acted(model, start, t_end, sample_dt, dt, postures, &[])
+}
+
+/// [`solve_with`] with force histories at nodes (`loads`, [`super::loads`]), added at every
+/// force evaluation at its time. Threads whose silk has a breaking strain break during the
+/// run ([`super::breaking`]: checked after every step, before the next forces); each break is
+/// an [`Event::Break`] and the samples list the segments broken so far.
+pub fn solve_acted(
+    model: &BeadModel,
+    start: &State,
+    t_end: f64,
+    sample_dt: f64,
+    dt: f64,
+    postures: Option<&Postures>,
+    loads: &[ForceHistory],
+) -> Outcome<NetworkSample> {
     let started = Instant::now();
     let per_sample = ((sample_dt / dt) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
     let h = sample_dt / per_sample as f64;
@@ -321,14 +383,43 @@ pub fn solve_with(
     let inverse = inverse_mass(&model.mass_matrix(&start.config));
     let n = model.dofs.count;
     let mut state = start.clone();
-    let mut a = acceleration(model, &state.config, &state.velocity, &inverse, damps);
+    let can_break = model.can_break();
+    let mut broken = vec![false; model.segments.len()];
+    let mut broken_now: Arc<[usize]> = Arc::from([]);
+    fn acting<'a>(loads: &'a [ForceHistory], broken: &'a [bool], can_break: bool) -> Acting<'a> {
+        Acting {
+            loads,
+            broken: can_break.then_some(broken),
+        }
+    }
+    // Breaks at the start (a start stretched past a breaking strain) happen at t = 0.
+    let mut events = Vec::new();
+    if can_break {
+        let found = model.breaking(
+            0.0,
+            |s| model.segment_vector(&state.config, s).1,
+            &mut broken,
+        );
+        if !found.is_empty() {
+            broken_now = broken_list(&broken);
+        }
+        events.extend(found.into_iter().map(Event::Break));
+    }
+    let mut a = acceleration_at(
+        model,
+        &state.config,
+        &state.velocity,
+        &inverse,
+        damps,
+        0.0,
+        acting(loads, &broken, can_break),
+    );
     let mut samples = Vec::with_capacity(count);
-    samples.push(sample(model, &state, 0.0));
+    samples.push(sample_broken(model, &state, 0.0, broken_now.clone()));
     let mut end = RunEnd::Completed;
     let mut steps = 0;
     let mut delta = vec![0.0; n];
     let mut predicted = vec![0.0; n];
-    let mut events = Vec::new();
     let switching = match (postures, model.dofs.body, model.rigid()) {
         (Some(p), Some(d), Some(r)) if p.strategy != Web3dStrategy::None => {
             Some((p, d, normal(model, &start.config, r)))
@@ -351,15 +442,31 @@ pub fn solve_with(
                 predicted[i] = state.velocity[i] + h * a[i];
             }
             state.config = model.displaced(&state.config, &delta);
-            let next = acceleration(model, &state.config, &predicted, &inverse, damps);
+            steps += 1;
+            let t = steps as f64 * h;
+            if can_break {
+                let found =
+                    model.breaking(t, |s| model.segment_vector(&state.config, s).1, &mut broken);
+                if !found.is_empty() {
+                    broken_now = broken_list(&broken);
+                    events.extend(found.into_iter().map(Event::Break));
+                }
+            }
+            let next = acceleration_at(
+                model,
+                &state.config,
+                &predicted,
+                &inverse,
+                damps,
+                t,
+                acting(loads, &broken, can_break),
+            );
             for i in 0..n {
                 state.velocity[i] += 0.5 * h * (a[i] + next[i]);
             }
             a = next;
-            steps += 1;
             if let Some((p, d, normal)) = switching {
                 let vn = Vector3::from_column_slice(&state.velocity[d..d + 3]).dot(&normal);
-                let t = steps as f64 * h;
                 if vn * direction < 0.0 && t - last_switch >= p.dwell {
                     last_switch = t;
                     direction = -direction;
@@ -367,7 +474,15 @@ pub fn solve_with(
                     let after = p.posture(direction);
                     if after != before {
                         set_posture(model, &mut state, after);
-                        a = acceleration(model, &state.config, &state.velocity, &inverse, damps);
+                        a = acceleration_at(
+                            model,
+                            &state.config,
+                            &state.velocity,
+                            &inverse,
+                            damps,
+                            t,
+                            acting(loads, &broken, can_break),
+                        );
                         let x = state
                             .config
                             .body
@@ -382,7 +497,7 @@ pub fn solve_with(
                 }
             }
         }
-        let s = sample(model, &state, k as f64 * sample_dt);
+        let s = sample_broken(model, &state, k as f64 * sample_dt, broken_now.clone());
         // How far the run is, for the progress line off a terminal (`crate::progress`).
         crate::progress::reached(crate::progress::Clock::Ode, s.t);
         if !crate::trajectory::Sample::is_finite(&s) {
@@ -424,7 +539,8 @@ pub fn kinetic_energy(model: &BeadModel, state: &State) -> f64 {
 }
 
 /// Mechanical energy of a sample, J: ½ Σ m_b |v_b|² over the beads (gripped ones move with
-/// the body), ½ m |V|² of a rigid body, and the potential [`BeadModel::potential`].
+/// the body), ½ m |V|² of a rigid body, and the potential [`BeadModel::potential`] of the
+/// segments not broken.
 pub fn sample_energy(model: &BeadModel, sample: &NetworkSample) -> (f64, f64) {
     let mut kinetic: f64 = model
         .beads
@@ -435,7 +551,15 @@ pub fn sample_energy(model: &BeadModel, sample: &NetworkSample) -> (f64, f64) {
     if let Some(r) = model.rigid() {
         kinetic += 0.5 * r.mass * Vector3::from(sample.velocity).norm_squared();
     }
-    (kinetic, model.potential(&sample_config(model, sample)))
+    let config = sample_config(model, sample);
+    let mut potential = model.potential(&config);
+    // A broken segment stores nothing (its elastic energy went with the break).
+    for &s in sample.broken.iter() {
+        let seg = &model.segments[s];
+        let strain = model.segment_strain(&config, s);
+        potential -= seg.natural_length * model.silk(s).law.energy_per_length(seg.ea, strain);
+    }
+    (kinetic, potential)
 }
 
 /// The configuration a sample shows (its beads, the body at the spider's position and

@@ -88,6 +88,17 @@ impl MassMatrix {
     }
 }
 
+/// A segment's forces on its two ends ([`BeadModel::segment_force`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentForce {
+    /// Its pull on its first end towards the second, N (on the second end the opposite);
+    /// `None` when slack.
+    pub pull: Option<Vector3<f64>>,
+    /// The air drag's resistance at the first and second end, N (each end's force is minus
+    /// this); `None` without drag.
+    pub drag: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
 /// One bead's map onto the generalized coordinates: (first coordinate, 3×3 block) pairs,
 /// δx = Σ block · δq[first..first + 3].
 type BeadJacobian = Vec<(usize, Matrix3<f64>)>;
@@ -126,27 +137,64 @@ impl BeadModel {
         config: &Configuration,
         velocities: Option<&[Vector3<f64>]>,
     ) -> Vec<Vector3<f64>> {
+        self.intact_bead_forces(config, velocities, None)
+    }
+
+    /// [`BeadModel::bead_forces`] without the segments marked in `broken` (threads broken
+    /// during a run, [`super::breaking`]).
+    pub fn intact_bead_forces(
+        &self,
+        config: &Configuration,
+        velocities: Option<&[Vector3<f64>]>,
+        broken: Option<&[bool]>,
+    ) -> Vec<Vector3<f64>> {
         let mut f: Vec<Vector3<f64>> = self.beads.iter().map(|b| b.mass * self.gravity).collect();
-        for (s, seg) in self.segments.iter().enumerate() {
-            let [a, b] = seg.ends;
-            let (d, l) = self.segment_vector(config, s);
-            let silk = self.silk(s);
-            let rate = velocities.map_or(0.0, |v| d.dot(&(v[b] - v[a])) / l);
-            let t = silk.tension(seg.ea, seg.natural_length, l, rate);
-            if t > 0.0 {
-                let pull = d * (t / l);
+        for s in 0..self.segments.len() {
+            if broken.is_some_and(|b| b[s]) {
+                continue;
+            }
+            let [a, b] = self.segments[s].ends;
+            let v = velocities.map(|v| (v[a], v[b]));
+            let sf = self.segment_force(s, config.beads[a], config.beads[b], v);
+            if let Some(pull) = sf.pull {
                 f[a] += pull;
                 f[b] -= pull;
             }
-            if let Some(v) = velocities
-                && silk.drag > 0.0
-            {
-                let c = 0.5 * silk.drag * l;
-                f[a] -= c * v[a];
-                f[b] -= c * v[b];
+            if let Some((da, db)) = sf.drag {
+                f[a] -= da;
+                f[b] -= db;
             }
         }
         f
+    }
+
+    /// The forces of segment s with its ends at `xa`, `xb` (m) moving at `velocities` (m/s;
+    /// `None`: static): its pull on end a (on b the opposite), `None` when it carries no
+    /// tension — {T_law(ε) + c ℓ̇/ℓ₀}₊ along the segment ([`super::Silk::tension`]) — and its
+    /// air drag's resistance at each end, c_d ℓ v / 2 (subtracted from each end's force),
+    /// `None` without drag or velocities. Both solvers' segment forces are this.
+    pub fn segment_force(
+        &self,
+        s: usize,
+        xa: Vector3<f64>,
+        xb: Vector3<f64>,
+        velocities: Option<(Vector3<f64>, Vector3<f64>)>,
+    ) -> SegmentForce {
+        let seg = &self.segments[s];
+        let d = xb - xa;
+        let l = d.norm();
+        let silk = self.silk(s);
+        let rate = velocities.map_or(0.0, |(va, vb)| d.dot(&(vb - va)) / l);
+        let t = silk.tension(seg.ea, seg.natural_length, l, rate);
+        let pull = (t > 0.0).then(|| d * (t / l));
+        let drag = match velocities {
+            Some((va, vb)) if silk.drag > 0.0 => {
+                let c = 0.5 * silk.drag * l;
+                Some((c * va, c * vb))
+            }
+            _ => None,
+        };
+        SegmentForce { pull, drag }
     }
 
     /// The generalized force −∂V/∂q from the beads' forces: each free bead's own, and for a

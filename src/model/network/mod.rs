@@ -18,15 +18,19 @@
 //!   the bead modes converge to (docs/network-exact.md).
 //! - [`dynamics`]: the reference integrator (velocity Verlet inside the fastest mode's
 //!   stability bound), the spider's starts and a node's impulse.
+//! - [`loads`]: force histories at nodes (a prey struggling), piecewise linear in time.
+//! - [`breaking`]: threads breaking during a run (the segment past its breaking strain).
 //! - [`modes`]: natural frequencies and shapes (dense, or shift-invert Lanczos on a sparse
 //!   Cholesky), with each mode's in-plane share of kinetic energy.
 //!
 //! The derivations and the measured convergence orders are in docs/network.md.
 
 pub mod beads;
+pub mod breaking;
 pub mod dynamics;
 pub mod exact;
 pub mod forces;
+pub mod loads;
 pub mod modes;
 pub mod orb;
 pub mod prestress;
@@ -38,6 +42,8 @@ pub mod statics;
 pub mod web;
 
 pub use beads::{BeadModel, Configuration, Discretization, Pose};
+pub use breaking::Break;
+pub use loads::ForceHistory;
 pub use modes::{EigenMethod, ModeOptions, Modes, modes};
 pub use orb::{GeneratedWeb, Hub, KindSpec, OrbWeb};
 pub use silk::{Silk, SilkLaw, StressStrain};

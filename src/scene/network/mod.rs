@@ -1,7 +1,10 @@
 //! The `network` motion's part of the edge: the scene type and its `[network]` table
-//! ([`scene`]), and the two CSV files of a traced or user-made web ([`web_files`]).
+//! ([`scene`]), the silk of each thread kind ([`silk`]), force histories at nodes
+//! ([`loads`]), and the two CSV files of a traced or user-made web ([`web_files`]).
 
+pub mod loads;
 pub mod scene;
+pub mod silk;
 pub mod web_files;
 
 pub(in crate::scene) use scene::RawNetwork;

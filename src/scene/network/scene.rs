@@ -8,16 +8,20 @@ use super::super::check::{Checker, Overrides};
 use super::super::file::{read, scene_name};
 use super::super::run::{RunSettings, run_settings};
 use super::super::{Motion, SceneError};
+use super::loads::{RawForce, read_forces};
+use super::silk::{RawSilk, read_silks};
 use super::web_files::read_web;
 use crate::model::network::dynamics::{self, Postures, State};
 use crate::model::network::{
     BeadModel, Discretization, Hub, OrbWeb, Spider, StaticsOptions, Web, equilibrium, radial,
 };
+use crate::model::network::{ForceHistory, ThreadKind};
 use crate::model::paper;
 use crate::model::vibrate::StrandWeb;
 use crate::model::web3d::Web3dStrategy;
 use nalgebra::Vector3;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Most segments a scene's bead system may have: 2·10⁶ (a few hundred MB of statics and
@@ -79,6 +83,8 @@ pub struct NetworkScene {
     pub postures: Option<Postures>,
     /// Bound of the fastest angular frequency of the bead system at the start, rad/s.
     pub fastest: f64,
+    /// Force histories at nodes (`[[network.force]]`).
+    pub loads: Vec<ForceHistory>,
 }
 
 #[derive(Debug, Default, Clone, Deserialize)]
@@ -102,6 +108,8 @@ pub(in crate::scene) struct RawNetwork {
     phi_minus_deg: Option<f64>,
     strategy: Option<Web3dStrategy>,
     dwell_s: Option<f64>,
+    silk: Option<BTreeMap<String, RawSilk>>,
+    force: Option<Vec<RawForce>>,
 }
 
 /// The spider of a scene.
@@ -231,6 +239,22 @@ pub fn load_network_from(
                 rings,
                 ..OrbWeb::default()
             };
+            // Silks before generating: the prestress rule inverts each kind's law.
+            let kinds = [
+                ThreadKind::Radial,
+                ThreadKind::Spiral,
+                ThreadKind::Frame,
+                ThreadKind::Mooring,
+            ];
+            for (kind, silk) in read_silks(&c, w.silk.as_ref().unwrap_or(&BTreeMap::new()), &kinds)?
+            {
+                match kind {
+                    ThreadKind::Radial => orb.radial.silk = silk,
+                    ThreadKind::Spiral => orb.spiral.silk = silk,
+                    ThreadKind::Frame => orb.frame.silk = silk,
+                    _ => orb.mooring.silk = silk,
+                }
+            }
             if let Some(p) = &legs {
                 // The hub ring where the legs reach at φ₋: h cos φ₋, inside the spiral.
                 let h = c.number(
@@ -296,6 +320,15 @@ pub fn load_network_from(
             )
         }
     };
+    let mut web = web;
+    if web_kind != NetworkWeb::Orb
+        && let Some(raw_silks) = &w.silk
+    {
+        let mut kinds: Vec<ThreadKind> = web.threads.iter().map(|t| t.kind.clone()).collect();
+        kinds.sort();
+        kinds.dedup();
+        web.silks.extend(read_silks(&c, raw_silks, &kinds)?);
+    }
     let massive = web.threads.iter().filter(|t| t.mass > 0.0).count();
     let total = massive * segments + (web.threads.len() - massive);
     if total > MAX_SEGMENTS {
@@ -432,6 +465,7 @@ pub fn load_network_from(
         let posture = p.posture(Postures::first_direction(&model, &start));
         dynamics::set_posture(&model, &mut start, posture);
     }
+    let loads = read_forces(&c, w.force.as_deref().unwrap_or(&[]), &web, file)?;
     let modes = count(&c, "network.modes", w.modes, 0, 0, 1000)?;
     let fastest = dynamics::fastest_rate(&model, &start.config);
     // 0.4 s: a little over two of the spider's out-of-plane periods on the default orb web
@@ -470,5 +504,6 @@ pub fn load_network_from(
         modes,
         postures: legs,
         fastest,
+        loads,
     })
 }
