@@ -133,6 +133,19 @@ fn silk_per_kind_comes_from_the_scene() {
         }
     }
     assert!(spirals > 0);
+    // The engine runs the curve (before: "unavailable", the reference alone): at an equal
+    // step it agrees with the reference to round-off, as with eq. (2)'s law.
+    assert!(engine::unavailable(&s.model).is_none());
+    let short = scene(&text.replace("t_end = 0.001", "t_end = 0.005"));
+    let dt = short.reference_dt();
+    let error = bead_error(
+        &engine_run(&short, &short.start, dt, &[]),
+        &reference(&short, &short.start, dt, &[]),
+    );
+    println!(
+        "stress–strain spiral, damped radials: engine − reference at an equal step {error:.3e} m"
+    );
+    assert!(error < 1e-11, "{error:e}");
 }
 
 /// Every refusal names the key and the allowed values (exit 2: a `SceneError`).

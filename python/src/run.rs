@@ -231,6 +231,10 @@ fn event_json(event: &Event) -> Value {
             "end": c.end, "max_height": c.max_height,
         }),
         Event::Strand { t, strand } => json!({"kind": "strand", "t": t, "strand": strand}),
+        Event::Break(b) => json!({
+            "kind": "break", "t": b.t, "thread": b.thread,
+            "segment": b.segment, "strain": b.strain,
+        }),
     }
 }
 
