@@ -525,12 +525,11 @@ fn a_prey_impulse_breaks_the_same_threads_in_both_solvers() {
         "{SMALL_ORB}impulse = [9.0, 0.0, 0.0, 1e-6]\n[network.silk.spiral]\nbreaking_strain = 0.5\n[network.silk.radial]\nbreaking_strain = 0.15\n[run]\nt_end = 0.01\nsample_dt = 1e-3\n"
     );
     let s = scene(&text);
-    assert_eq!(
+    assert!(
         s.web
             .threads
             .iter()
-            .any(|t| t.ends.contains(&9) && t.kind == ThreadKind::Spiral),
-        true
+            .any(|t| t.ends.contains(&9) && t.kind == ThreadKind::Spiral)
     );
     let dt = s.reference_dt();
     let r = reference(&s, &s.start, dt, &[]);

@@ -460,10 +460,10 @@ impl View<NetworkSample> for NetworkScene {
         }
         for (k, load) in self.loads.iter().enumerate() {
             let j = load.impulse();
-            out.push(param(&format!("force{k}_node"), load.node as f64, ""));
-            out.push(param(&format!("force{k}_impulse_x"), j.x, "N·s"));
-            out.push(param(&format!("force{k}_impulse_y"), j.y, "N·s"));
-            out.push(param(&format!("force{k}_impulse_z"), j.z, "N·s"));
+            out.push(param(format!("force{k}_node"), load.node as f64, ""));
+            out.push(param(format!("force{k}_impulse_x"), j.x, "N·s"));
+            out.push(param(format!("force{k}_impulse_y"), j.y, "N·s"));
+            out.push(param(format!("force{k}_impulse_z"), j.z, "N·s"));
         }
         if let Some((node, j)) = self.impulse {
             out.push(param("impulse_node", node as f64, ""));
