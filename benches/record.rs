@@ -25,6 +25,7 @@ fn both<S: Sample>(run: &RecordedRun<S>, dir: &Path) {
         mcap: Some(dir.join("run.mcap")),
         live: Live::None,
         log_hz: DEFAULT_LOG_HZ,
+        realtime: false,
     };
     record::record(run, &options).unwrap();
 }
@@ -97,6 +98,7 @@ fn bench_whirl_command(c: &mut Criterion) {
         mcap: Some(dir.path().join("run.mcap")),
         live: Live::None,
         log_hz: DEFAULT_LOG_HZ,
+        realtime: false,
     };
     let runs = motion::run(&scene, SolverChoice::Both);
     let (ode, engine) = (

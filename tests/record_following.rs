@@ -48,6 +48,7 @@ fn options(dir: &Path, name: &str) -> RecordOptions {
         mcap: Some(dir.join(format!("{name}.mcap"))),
         live: Live::None,
         log_hz: record::DEFAULT_LOG_HZ,
+        realtime: false,
     }
 }
 

@@ -269,6 +269,7 @@ fn run_scene<'py>(
             mcap,
             live: record::rerun::Live::None,
             log_hz,
+            realtime: false,
         },
         figures,
     };

@@ -79,6 +79,10 @@ pub struct CommonArgs {
     #[allow(clippy::option_option)]
     // absent / `--connect` / `--connect URL`, as in Rerun's examples
     pub connect: Option<Option<String>>,
+    /// Pace the live stream (--spawn/--connect) at simulated time, one simulated second
+    /// per second, to watch the run as it happens (the files get the same content).
+    #[arg(long)]
+    pub realtime: bool,
     /// Samples logged per simulated second to the recordings [default: 200]; the run's
     /// last sample is always logged.
     #[arg(long, value_name = "HZ")]
@@ -204,6 +208,13 @@ impl CommonArgs {
                 rerun::default_connect_url()
             )));
         }
+        if self.realtime && options.live == rerun::Live::None {
+            return Err(CliError::BadInput(
+                "--realtime paces the live viewer's stream: give --spawn or --connect \
+                 (files alone are written as fast as the run goes)"
+                    .into(),
+            ));
+        }
         crate::interrupt::install();
         Ok(())
     }
@@ -233,6 +244,7 @@ impl CommonArgs {
             mcap,
             live,
             log_hz: self.log_hz.unwrap_or(record::DEFAULT_LOG_HZ),
+            realtime: self.realtime,
         }
     }
 }
@@ -573,11 +585,21 @@ fn report_recordings(
     options: &RecordOptions,
     recorded: Result<(), record::RecordError>,
 ) -> Result<(), CliError> {
-    recorded.map_err(|e| CliError::RunFailed(format!("recording failed: {e}")))?;
+    let live = match recorded {
+        // The files are complete: say so, then fail for the viewer.
+        Err(record::RecordError::Live(why)) => Some(why),
+        Err(e) => return Err(CliError::RunFailed(format!("recording failed: {e}"))),
+        Ok(()) => None,
+    };
     for path in [&options.rrd, &options.mcap].into_iter().flatten() {
         say(&format!("wrote {}\n", path.display()));
     }
-    Ok(())
+    match live {
+        Some(why) => Err(CliError::RunFailed(format!(
+            "live viewer: {why} (the CSV and recording files were written)"
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// After the outputs are written: a failed run is exit code 1.

@@ -17,6 +17,10 @@ pub enum RecordError {
     /// The Rerun SDK refused (bad URL, viewer not found, sink failure).
     #[error("rerun: {0}")]
     Rerun(String),
+    /// The live viewer (`--connect`, `--spawn`) did not get the whole run: it could not be
+    /// reached or spawned, it went away, or a signal came first. The files were written.
+    #[error("live viewer: {0}")]
+    Live(String),
     /// The MCAP writer failed.
     #[error("{path}: mcap: {message}")]
     Mcap {

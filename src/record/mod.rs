@@ -14,6 +14,7 @@ pub mod atomic;
 pub mod csv;
 pub mod error;
 pub mod layout;
+pub mod live;
 pub mod mcap;
 pub mod rerun;
 pub mod run;
@@ -41,7 +42,7 @@ use crate::trajectory::Sample;
 use std::path::PathBuf;
 
 /// Where and how a run is recorded (the CLI's `--rrd`, `--mcap`, `--spawn`, `--connect`,
-/// `--log-hz`).
+/// `--log-hz`, `--realtime`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordOptions {
     /// The .rrd file, or `None` for none.
@@ -52,6 +53,8 @@ pub struct RecordOptions {
     pub live: rerun::Live,
     /// Samples logged per simulated second.
     pub log_hz: f64,
+    /// Pace the Rerun stream at simulated time (`--realtime`, [`live::Pace`]).
+    pub realtime: bool,
 }
 
 /// Write every recording `options` asks for, of a finished run.
@@ -84,7 +87,13 @@ pub fn record_following<S: Sample>(
         let rerun = scope.spawn(|| {
             yield_to_the_solvers();
             if options.rrd.is_some() || options.live != rerun::Live::None {
-                rerun::write_following(options.rrd.as_deref(), &options.live, run, options.log_hz)
+                rerun::write_following(
+                    options.rrd.as_deref(),
+                    &options.live,
+                    run,
+                    options.log_hz,
+                    options.realtime,
+                )
             } else {
                 Ok(())
             }

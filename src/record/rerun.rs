@@ -14,6 +14,7 @@
 
 use super::atomic::AtomicFile;
 use super::error::RecordError;
+use super::live::{LiveHandle, LiveSink, Pace};
 use super::layout::{PlotLine, plots, series_names, series_values};
 use super::run::{FollowedRun, RecordedRun};
 use super::style::{
@@ -32,17 +33,18 @@ use ::rerun::blueprint::{
 use ::rerun::external::re_build_info::CrateVersion;
 use ::rerun::external::re_log_encoding::{EncodeError, Encoder, EncodingOptions};
 use ::rerun::external::re_log_types::LogMsg;
-use ::rerun::sink::{GrpcSink, LogSink, SinkFlushError};
+use ::rerun::sink::{LogSink, SinkFlushError};
 use ::rerun::{
     AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars,
     SeriesLines, TextDocument, TextLog, TimeColumn, ViewCoordinates,
 };
 use std::f64::consts::TAU;
+use std::ops::Range;
 use std::path::Path;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
-/// The Rerun application id of every webdyn recording.
+/// The start of the Rerun application id of every webdyn recording ([`application_id`]).
 pub const APPLICATION_ID: &str = "webdyn";
 
 /// Streaming to a live viewer besides (or instead of) the file.
@@ -67,13 +69,6 @@ pub fn default_connect_url() -> String {
 
 fn rerun_error(e: impl std::fmt::Display) -> RecordError {
     RecordError::Rerun(e.to_string())
-}
-
-fn grpc_sink(url: &str) -> Result<GrpcSink, RecordError> {
-    let uri: ::rerun::external::re_uri::ProxyUri = url
-        .parse()
-        .map_err(|e| RecordError::Rerun(format!("{url}: not a Rerun proxy URL: {e}")))?;
-    Ok(GrpcSink::new(uri))
 }
 
 /// The .rrd file being written: an encoder of Rerun's own format into an [`AtomicFile`]
@@ -212,18 +207,25 @@ pub fn write<S: Sample>(
         live,
         &FollowedRun::new(run.view, run.ode, engine.as_ref()),
         log_hz,
+        false,
     )
 }
 
 /// [`write`], following the engine's samples as they come: the reference's drawing and
-/// series are sent at once, the engine's drawing in blocks of
-/// [`SCENE_ROWS_PER_CHUNK`] logged samples as the run makes them, its series, end and the
-/// error when it is over (they are a small part of the work).
+/// series are sent at once, the engine's drawing, series and error in blocks of
+/// [`SCENE_ROWS_PER_CHUNK`] logged samples as the run makes them, so a live viewer's plots
+/// fill with the 3D view; its end when it is over. With `realtime`, the blocks are paced at
+/// simulated time ([`Pace`]).
+///
+/// A live viewer that cannot be reached, or goes away, never stalls the file: it is
+/// reported as [`RecordError::Live`] once the file is written, within the bounds of
+/// [`super::live`].
 pub fn write_following<S: Sample>(
     path: Option<&Path>,
     live: &Live,
     run: &FollowedRun<S>,
     log_hz: f64,
+    realtime: bool,
 ) -> Result<(), RecordError> {
     let file = match path {
         Some(p) => Some((p, RrdFile::create(p)?)),
@@ -235,39 +237,40 @@ pub fn write_following<S: Sample>(
     }
     // A viewer that cannot be spawned must not cost the file: record without it and
     // report it at the end.
-    let live_sink = match live {
+    let live_url = match live {
         Live::None => Ok(None),
         Live::Spawn => ::rerun::spawn(&::rerun::SpawnOptions::default())
-            .map_err(rerun_error)
-            .and_then(|info| {
-                grpc_sink(&format!("rerun+http://127.0.0.1:{}/proxy", info.port)).map(Some)
-            }),
-        Live::Connect(url) => grpc_sink(url).map(Some),
+            .map(|info| Some(format!("rerun+http://127.0.0.1:{}/proxy", info.port)))
+            .map_err(|e| format!("could not spawn a Rerun viewer: {e}")),
+        Live::Connect(url) => Ok(Some(url.clone())),
     };
-    let live_error = match live_sink {
-        Ok(Some(sink)) => {
+    let live_sink = live_url.and_then(|url| url.map(|url| live_sink(&url)).transpose());
+    let (live_handle, live_error) = match live_sink {
+        Ok(Some((sink, handle))) => {
             sinks.push(Box::new(sink));
-            None
+            (Some(handle), None)
         }
-        Ok(None) => None,
-        Err(e) => Some(e),
+        Ok(None) => (None, None),
+        Err(e) => (None, Some(e)),
     };
     if sinks.is_empty() {
-        return live_error.map_or(Ok(()), Err);
+        return live_error.map_or(Ok(()), |e| Err(RecordError::Live(e)));
     }
     // The default blueprint goes to every sink before the recording starts, as the
     // Python SDK's `rr.save(path, default_blueprint=…)` does. Sent after the recording's
     // store info (what `RecordingStreamBuilder::with_default_blueprint` does), it reaches
     // a viewer that has already made a heuristic layout for the recording, and the viewer
     // keeps that (seen in the 0.36.3 web viewer: tests/python/test_viewer.py).
-    let layout = blueprint_messages(&run.layout())?;
+    let layout = run.layout();
+    let application_id = application_id(&layout);
+    let blueprint = blueprint_messages(&layout, &application_id)?;
     for sink in &sinks {
-        sink.send_all(layout.clone());
+        sink.send_all(blueprint.clone());
     }
-    let rec = RecordingStreamBuilder::new(APPLICATION_ID)
+    let rec = RecordingStreamBuilder::new(rerun_application_id(&application_id)?)
         // The id stays random (Rerun's default): two runs of one scene opened together
         // must stay two recordings. An explicit id would also suppress the name.
-        .recording_name(run.layout().stem())
+        .recording_name(layout.stem())
         // Explicit: the RERUN=off environment variable must not silently empty a file
         // the user asked for.
         .enabled(true)
@@ -275,14 +278,9 @@ pub fn write_following<S: Sample>(
         .map_err(rerun_error)?;
     rec.set_log_time_enabled(false);
     rec.set_log_tick_enabled(false);
-    let logged = log_run(&rec, run, log_hz).map_err(rerun_error);
-    // A live viewer that cannot be reached fails the flush (after the gRPC sink's 5 s
-    // connection timeout); the file is finalized and kept all the same.
+    let logged = log_run(&rec, run, log_hz, Pace::new(realtime)).map_err(rerun_error);
+    // The file's sink and the live one never block: this returns at once.
     let flushed = rec.flush_blocking().map_err(rerun_error);
-    let flushed = match live_error {
-        Some(e) => Err(e),
-        None => flushed,
-    };
     // Dropping the only handle joins the stream's threads: every message has reached the
     // file's sink before its footer is written.
     drop(rec);
@@ -294,23 +292,54 @@ pub fn write_following<S: Sample>(
         // temporary file is removed).
         logged?;
         file.finish(target)?;
-        flushed.map_err(|e| {
-            RecordError::Rerun(format!(
-                "live viewer: {e} ({} was written)",
-                target.display()
-            ))
-        })?;
-        return Ok(());
+    } else {
+        logged?;
     }
-    logged?;
-    flushed
+    flushed?;
+    // The files are complete; only now wait (bounded) for the viewer to have the run.
+    let delivered = match (live_error, live_handle) {
+        (Some(e), _) => Err(e),
+        (None, Some(handle)) => handle.finish(),
+        (None, None) => Ok(()),
+    };
+    delivered.map_err(RecordError::Live)
+}
+
+fn rerun_application_id(id: &str) -> Result<::rerun::external::re_log_types::ApplicationId, RecordError> {
+    ::rerun::external::re_log_types::ApplicationId::try_new(id).map_err(rerun_error)
+}
+
+/// The live sink for the viewer at `url`, connecting on a thread of its own.
+fn live_sink(url: &str) -> Result<(LiveSink, LiveHandle), String> {
+    let uri: ::rerun::external::re_uri::ProxyUri = url
+        .parse()
+        .map_err(|e| format!("{url}: not a Rerun proxy URL: {e}"))?;
+    LiveSink::connect(uri, url).map_err(|e| format!("{url}: {e}"))
+}
+
+/// The Rerun application id of a run's recording: `webdyn:<command>:<solvers>`
+/// (`webdyn:whirl:ode-engine`; Rerun's ids allow no `/` or `+`). The viewer keeps one layout per application id (Rerun
+/// 0.36 matches blueprints to recordings by application id alone), so the id names what
+/// the default layout depends on — the command's plots and which solvers ran — and a
+/// second run into the same viewer with another layout gets its own, where one id for
+/// every run kept the first run's layout (an empty error plot for an ODE-only run).
+pub fn application_id<S: Sample>(run: &RecordedRun<S>) -> String {
+    let solvers: Vec<&str> = run.trajectories().iter().map(|t| t.solver.name()).collect();
+    format!(
+        "{APPLICATION_ID}:{}:{}",
+        run.view.command(),
+        solvers.join("-")
+    )
 }
 
 /// The messages of the default blueprint (its store and the command that makes it the
 /// application's default), without a recording: logged through a throw-away in-memory
 /// stream, of which only the blueprint store's messages are kept.
-fn blueprint_messages<S: Sample>(run: &RecordedRun<S>) -> Result<Vec<LogMsg>, RecordError> {
-    let (carrier, storage) = RecordingStreamBuilder::new(APPLICATION_ID)
+fn blueprint_messages<S: Sample>(
+    run: &RecordedRun<S>,
+    application_id: &str,
+) -> Result<Vec<LogMsg>, RecordError> {
+    let (carrier, storage) = RecordingStreamBuilder::new(rerun_application_id(application_id)?)
         .enabled(true)
         .memory()
         .map_err(rerun_error)?;
@@ -402,6 +431,7 @@ fn log_run<S: Sample>(
     rec: &RecordingStream,
     run: &FollowedRun<S>,
     log_hz: f64,
+    pace: Pace,
 ) -> Result<(), ::rerun::RecordingStreamError> {
     let view = run.view;
     let fixed = view.fixed();
@@ -425,44 +455,135 @@ fn log_run<S: Sample>(
     log_parameters(rec, view)?;
 
     let max_tension = run.max_tension(log_hz);
-    let mut tracks = vec![Track::whole(run.reference, log_hz)];
-    tracks.extend(run.engine.map(|feed| Track::following(feed, log_hz)));
-    for mut track in tracks {
-        let mut scene = SceneRows::new(run.is_ghost(track.trajectory().solver), max_tension);
-        // The engine's drawing block by block while it runs; the reference's at once.
-        loop {
-            track.advance();
-            scene.log(rec, view, &track)?;
-            if track.complete() {
-                break;
-            }
+    let mut tracks = vec![TrackRows::new(
+        Track::whole(run.reference, log_hz),
+        run,
+        max_tension,
+        log_hz,
+    )];
+    tracks.extend(
+        run.engine
+            .map(|feed| TrackRows::new(Track::following(feed, log_hz), run, max_tension, log_hz)),
+    );
+    let t0 = run.reference.samples.first().map_or(0.0, |s| s.time());
+    // Unpaced, the reference is sent whole on the first pass and the engine block by
+    // block as it runs; paced, both advance together with the clock.
+    loop {
+        let limit = pace.limit(t0);
+        for rows in tracks.iter_mut() {
+            rows.log(rec, view, run.reference, limit, pace.paced())?;
         }
-        let trajectory = track.trajectory();
-        log_series(rec, view, trajectory, track.indices())?;
-        log_end(rec, trajectory)?;
-        if trajectory.solver == Solver::Engine && run.engine.is_some() {
-            log_error(rec, run.reference, &track, log_hz)?;
+        if tracks.iter().all(TrackRows::done) {
+            return Ok(());
+        }
+        pace.wait();
+    }
+}
+
+/// One solver's track as it is sent: its drawing, its series and (for the engine beside
+/// the ODE) the position error, each block by block as its samples become known, then how
+/// it ended.
+struct TrackRows<'a, S: Sample> {
+    track: Track<'a, S>,
+    scene: SceneRows,
+    series: SeriesRows,
+    /// The engine − ODE error, for the engine beside the ODE.
+    error: Option<(ErrorTrack, usize)>,
+    ended: bool,
+}
+
+impl<'a, S: Sample> TrackRows<'a, S> {
+    fn new(track: Track<'a, S>, run: &FollowedRun<S>, max_tension: f64, log_hz: f64) -> Self {
+        let solver = track.trajectory().solver;
+        let following = !track.complete();
+        let error = (solver == Solver::Engine && run.engine.is_some())
+            .then(|| (ErrorTrack::new(track.trajectory().sample_dt, log_hz), 0));
+        Self {
+            scene: SceneRows::new(run.is_ghost(solver), max_tension),
+            series: SeriesRows::new(following),
+            error,
+            ended: false,
+            track,
         }
     }
-    Ok(())
+
+    fn done(&self) -> bool {
+        self.ended
+    }
+
+    /// Send what is known of the track up to simulated time `limit`, s: whole blocks, or
+    /// everything there is when `flush` (paced) or the track is complete. Waits for the
+    /// engine's next samples only when it has none left before `limit`.
+    fn log(
+        &mut self,
+        rec: &RecordingStream,
+        view: &dyn View<S>,
+        reference: &Trajectory<S>,
+        limit: f64,
+        flush: bool,
+    ) -> Result<(), ::rerun::RecordingStreamError> {
+        if self.ended {
+            return Ok(());
+        }
+        let behind = self
+            .track
+            .trajectory()
+            .samples
+            .last()
+            .is_none_or(|s| s.time() < limit);
+        if behind {
+            self.track.advance();
+        }
+        let trajectory = self.track.trajectory();
+        let indices = self.track.indices();
+        let ready = indices.partition_point(|&k| trajectory.samples[k].time() <= limit);
+        let all = self.track.complete() && ready == indices.len();
+        self.scene.log(rec, view, &self.track, ready, flush || all)?;
+        self.series.log(rec, view, &self.track, ready, flush || all)?;
+        if let Some((error, sent)) = &mut self.error {
+            error.update(reference, &self.track);
+            let ready = error
+                .schedule
+                .indices
+                .partition_point(|&i| error.value(i).1 <= limit);
+            let all = error.schedule.complete && ready == error.schedule.indices.len();
+            log_error(rec, error, sent, ready, flush || all, self.series.block)?;
+        }
+        if all {
+            log_end(rec, self.track.trajectory())?;
+            self.ended = true;
+        }
+        Ok(())
+    }
+}
+
+/// The next block of rows to send, of `sent..ready`: `block` rows, or the rest when
+/// `flush`; `None` when there is nothing to send yet.
+fn next_block(sent: usize, ready: usize, block: usize, flush: bool) -> Option<Range<usize>> {
+    (ready > sent && (ready - sent >= block || flush)).then(|| sent..(sent + block).min(ready))
 }
 
 /// |engine − ODE| of the body position as one series, at the logged entries of
-/// [`ErrorTrack`].
-fn log_error<S: Sample>(
+/// [`ErrorTrack`]: the entries `sent..ready` in blocks of `block`.
+fn log_error(
     rec: &RecordingStream,
-    reference: &Trajectory<S>,
-    engine: &Track<S>,
-    log_hz: f64,
+    error: &ErrorTrack,
+    sent: &mut usize,
+    ready: usize,
+    flush: bool,
+    block: usize,
 ) -> Result<(), ::rerun::RecordingStreamError> {
-    let mut error = ErrorTrack::new(engine.trajectory().sample_dt, log_hz);
-    error.update(reference, engine);
-    rec.log_static(
-        "plots/error/position",
-        &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
-    )?;
-    for block in error.schedule.indices.chunks(SERIES_ROWS_PER_CHUNK) {
-        let entries: Vec<(usize, f64, f64)> = block.iter().map(|&i| error.value(i)).collect();
+    while let Some(rows) = next_block(*sent, ready, block, flush) {
+        if *sent == 0 {
+            rec.log_static(
+                "plots/error/position",
+                &SeriesLines::new().with_names(["|engine − ODE| (m)"]),
+            )?;
+        }
+        let entries: Vec<(usize, f64, f64)> = error.schedule.indices[rows.clone()]
+            .iter()
+            .map(|&i| error.value(i))
+            .collect();
         rec.send_columns(
             "plots/error/position",
             [
@@ -471,6 +592,7 @@ fn log_error<S: Sample>(
             ],
             Scalars::new(entries.iter().map(|e| e.2)).columns_of_unit_batches()?,
         )?;
+        *sent = rows.end;
     }
     Ok(())
 }
@@ -535,49 +657,79 @@ pub fn series_entity(name: &str) -> &str {
     }
 }
 
-/// Every series as one column each: far cheaper than a row per sample. Series sharing an
-/// entity ([`series_entity`]) are its instances, in the view's order, each named.
-fn log_series<S: Sample>(
-    rec: &RecordingStream,
-    view: &dyn View<S>,
-    trajectory: &Trajectory<S>,
-    indices: &[usize],
-) -> Result<(), ::rerun::RecordingStreamError> {
-    let solver = trajectory.solver.name();
-    let names = series_names(view);
-    let rows: Vec<Vec<f64>> = indices
-        .iter()
-        .map(|&k| series_values(view, &trajectory.samples[k]))
-        .collect();
-    // Entities in the order of their first series, with the columns each holds.
-    let mut entities: Vec<(&str, Vec<usize>)> = Vec::new();
-    for (c, name) in names.iter().enumerate() {
-        let entity = series_entity(name);
-        match entities.iter_mut().find(|(e, _)| *e == entity) {
-            Some((_, columns)) => columns.push(c),
-            None => entities.push((entity, vec![c])),
+/// A solver's plotted series as they are sent: every series as one column each, far
+/// cheaper than a row per sample. Series sharing an entity ([`series_entity`]) are its
+/// instances, in the view's order, each named. A finished track goes in blocks of
+/// [`SERIES_ROWS_PER_CHUNK`]; one that follows a running engine in blocks of
+/// [`SCENE_ROWS_PER_CHUNK`], with its drawing, so that a live viewer's plots grow with the
+/// 3D view (they were sent only once the track was complete: empty plots until the end).
+struct SeriesRows {
+    /// Rows per block.
+    block: usize,
+    /// Logged samples already sent.
+    sent: usize,
+}
+
+impl SeriesRows {
+    fn new(following: bool) -> Self {
+        Self {
+            block: if following {
+                SCENE_ROWS_PER_CHUNK
+            } else {
+                SERIES_ROWS_PER_CHUNK
+            },
+            sent: 0,
         }
     }
-    for (entity, columns) in &entities {
-        let path = format!("plots/{solver}/{entity}");
-        let labels = columns.iter().map(|&c| {
-            let label = names[c].rsplit('/').next().unwrap_or(&names[c]);
-            format!("{label} ({solver})")
-        });
-        rec.log_static(path.as_str(), &SeriesLines::new().with_names(labels))?;
-        for start in (0..indices.len()).step_by(SERIES_ROWS_PER_CHUNK) {
-            let end = (start + SERIES_ROWS_PER_CHUNK).min(indices.len());
-            let values = rows[start..end]
+
+    /// Send the whole blocks of the first `ready` logged samples of `track` (all of them
+    /// when `flush`).
+    fn log<S: Sample>(
+        &mut self,
+        rec: &RecordingStream,
+        view: &dyn View<S>,
+        track: &Track<S>,
+        ready: usize,
+        flush: bool,
+    ) -> Result<(), ::rerun::RecordingStreamError> {
+        let trajectory = track.trajectory();
+        let solver = trajectory.solver.name();
+        let names = series_names(view);
+        // Entities in the order of their first series, with the columns each holds.
+        let mut entities: Vec<(&str, Vec<usize>)> = Vec::new();
+        for (c, name) in names.iter().enumerate() {
+            let entity = series_entity(name);
+            match entities.iter_mut().find(|(e, _)| *e == entity) {
+                Some((_, columns)) => columns.push(c),
+                None => entities.push((entity, vec![c])),
+            }
+        }
+        while let Some(block) = next_block(self.sent, ready, self.block, flush) {
+            let indices = &track.indices()[block.clone()];
+            let rows: Vec<Vec<f64>> = indices
                 .iter()
-                .flat_map(|r| columns.iter().map(move |&c| r[c]));
-            rec.send_columns(
-                path.as_str(),
-                time_columns(trajectory, &indices[start..end]),
-                Scalars::new(values).columns(std::iter::repeat_n(columns.len(), end - start))?,
-            )?;
+                .map(|&k| series_values(view, &trajectory.samples[k]))
+                .collect();
+            for (entity, columns) in &entities {
+                let path = format!("plots/{solver}/{entity}");
+                if self.sent == 0 {
+                    let labels = columns.iter().map(|&c| {
+                        let label = names[c].rsplit('/').next().unwrap_or(&names[c]);
+                        format!("{label} ({solver})")
+                    });
+                    rec.log_static(path.as_str(), &SeriesLines::new().with_names(labels))?;
+                }
+                let values = rows.iter().flat_map(|r| columns.iter().map(move |&c| r[c]));
+                rec.send_columns(
+                    path.as_str(),
+                    time_columns(trajectory, indices),
+                    Scalars::new(values).columns(std::iter::repeat_n(columns.len(), rows.len()))?,
+                )?;
+            }
+            self.sent = block.end;
         }
+        Ok(())
     }
-    Ok(())
 }
 
 /// Rows per `send_columns` call of the 3D drawing. Reading cost grows faster than
@@ -618,28 +770,28 @@ impl SceneRows {
         }
     }
 
-    /// Send the blocks of `track` that are complete (every remaining row once the track
-    /// is complete).
+    /// Send the whole blocks of the first `ready` logged samples of `track` (all of them
+    /// when `flush`).
     fn log<S: Sample>(
         &mut self,
         rec: &RecordingStream,
         view: &dyn View<S>,
         track: &Track<S>,
+        ready: usize,
+        flush: bool,
     ) -> Result<(), ::rerun::RecordingStreamError> {
-        let known = track.indices().len();
-        while known - self.sent >= SCENE_ROWS_PER_CHUNK || (track.complete() && self.sent < known) {
-            let end = (self.sent + SCENE_ROWS_PER_CHUNK).min(known);
+        while let Some(rows) = next_block(self.sent, ready, SCENE_ROWS_PER_CHUNK, flush) {
+            self.sent = rows.end;
             log_scene_rows(
                 rec,
                 view,
                 self.ghost,
                 track.trajectory(),
                 track.indices(),
-                self.sent..end,
+                rows,
                 self.max_tension,
                 &mut self.statics,
             )?;
-            self.sent = end;
         }
         Ok(())
     }
