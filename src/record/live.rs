@@ -257,9 +257,10 @@ fn forward(grpc: GrpcSink, url: &str, shared: &Shared) {
 /// happens (one simulated second per wall-clock second, from the start of the recording).
 /// Unpaced, a recording is sent as fast as it is made (the reference at once, the engine
 /// as it runs).
-#[derive(Debug, Clone, Copy)]
 pub struct Pace {
     start: Option<Instant>,
+    /// The live stream paced for: once it has ended (failed), pacing has no one to serve.
+    live: Option<Arc<Shared>>,
 }
 
 /// How often a paced stream sends what the clock has reached: 10 updates a second, each
@@ -267,10 +268,11 @@ pub struct Pace {
 pub const PACE_TICK: Duration = Duration::from_millis(100);
 
 impl Pace {
-    /// Paced from now when `realtime`, else unpaced.
-    pub fn new(realtime: bool) -> Self {
+    /// Paced from now for the viewer of `live` when `realtime`, else unpaced.
+    pub fn new(realtime: bool, live: Option<&LiveHandle>) -> Self {
         Self {
             start: realtime.then(Instant::now),
+            live: live.map(|handle| Arc::clone(&handle.shared)),
         }
     }
 
@@ -279,19 +281,29 @@ impl Pace {
         self.start.is_some()
     }
 
+    /// Whether pacing is over: SIGINT/SIGTERM came, or the live stream ended.
+    fn stopped(&self) -> bool {
+        crate::interrupt::requested()
+            || self
+                .live
+                .as_ref()
+                .is_none_or(|shared| shared.lock().outcome.is_some())
+    }
+
     /// The simulated time, s, up to which samples may be sent now, for a run starting at
-    /// `t0`, s: unbounded when unpaced or once SIGINT/SIGTERM came (the rest is then sent
-    /// at once, so the files are finished without waiting for the clock).
+    /// `t0`, s: unbounded when unpaced, once SIGINT/SIGTERM came or once the live stream
+    /// failed (the rest is then sent at once, so the files are finished without waiting
+    /// for the clock).
     pub fn limit(&self, t0: f64) -> f64 {
         match self.start {
-            Some(start) if !crate::interrupt::requested() => t0 + start.elapsed().as_secs_f64(),
+            Some(start) if !self.stopped() => t0 + start.elapsed().as_secs_f64(),
             _ => f64::INFINITY,
         }
     }
 
-    /// Wait for the next tick of a paced stream (at once when unpaced or interrupted).
+    /// Wait for the next tick of a paced stream (at once when unpaced or stopped).
     pub fn wait(&self) {
-        if self.start.is_some() && !crate::interrupt::requested() {
+        if self.start.is_some() && !self.stopped() {
             std::thread::sleep(PACE_TICK);
         }
     }

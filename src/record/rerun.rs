@@ -278,7 +278,8 @@ pub fn write_following<S: Sample>(
         .map_err(rerun_error)?;
     rec.set_log_time_enabled(false);
     rec.set_log_tick_enabled(false);
-    let logged = log_run(&rec, run, log_hz, Pace::new(realtime)).map_err(rerun_error);
+    let pace = Pace::new(realtime, live_handle.as_ref());
+    let logged = log_run(&rec, run, log_hz, pace).map_err(rerun_error);
     // The file's sink and the live one never block: this returns at once.
     let flushed = rec.flush_blocking().map_err(rerun_error);
     // Dropping the only handle joins the stream's threads: every message has reached the

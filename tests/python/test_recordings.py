@@ -74,7 +74,8 @@ def test_rrd_contents_match_the_run(recordings, command) -> None:
     run = recordings[command]
     reader = RrdReader(run.rrd)
     (recording,) = reader.recordings()
-    assert recording.application_id == "webdyn"
+    # Per command and solvers (src/record/rerun.rs, `application_id`): one layout each.
+    assert recording.application_id == f"webdyn:{command}:ode-engine"
     assert reader.blueprints(), "a default blueprint is stored with the recording"
 
     chunks = reader.stream(store=recording).to_chunks()
