@@ -48,7 +48,11 @@ fn finish_within(mut child: Child, start: Instant, bound: Duration) -> (Output, 
 fn no_partial(dir: &Path) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
-        assert!(!name.contains(".partial"), "{name} left in {}", dir.display());
+        assert!(
+            !name.contains(".partial"),
+            "{name} left in {}",
+            dir.display()
+        );
     }
 }
 
@@ -64,13 +68,28 @@ fn closed_port_ends_after_the_connect_timeout_with_every_file_written() {
     let start = Instant::now();
     let child = whirl(
         dir.path(),
-        &["--connect", CLOSED, "--csv", "a.csv", "--rrd", "a.rrd", "--mcap", "a.mcap"],
+        &[
+            "--connect",
+            CLOSED,
+            "--csv",
+            "a.csv",
+            "--rrd",
+            "a.rrd",
+            "--mcap",
+            "a.mcap",
+        ],
     );
     let (output, elapsed) = finish_within(child, start, bound());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("live viewer") && stderr.contains(CLOSED), "{stderr}");
-    assert!(elapsed >= CONNECT_TIMEOUT, "failed before the timeout: {elapsed:?}");
+    assert!(
+        stderr.contains("live viewer") && stderr.contains(CLOSED),
+        "{stderr}"
+    );
+    assert!(
+        elapsed >= CONNECT_TIMEOUT,
+        "failed before the timeout: {elapsed:?}"
+    );
     for file in ["a-ode.csv", "a-engine.csv", "a.rrd", "a.mcap"] {
         let len = std::fs::metadata(dir.path().join(file)).unwrap().len();
         assert!(len > 0, "{file} empty");
@@ -114,12 +133,18 @@ fn sigterm_while_connecting_ends_at_once_with_the_files_written() {
     std::thread::sleep(Duration::from_secs(1));
     let start = Instant::now();
     // SAFETY: kill(2) on the child's pid, which has not been waited for.
-    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) }, 0);
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) },
+        0
+    );
     let (output, elapsed) = finish_within(child, start, Duration::from_secs(3));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
-    assert!(elapsed < Duration::from_secs(2), "{elapsed:?} after SIGTERM");
+    assert!(
+        elapsed < Duration::from_secs(2),
+        "{elapsed:?} after SIGTERM"
+    );
     assert!(dir.path().join("a.rrd").is_file() && dir.path().join("a.mcap").is_file());
     no_partial(dir.path());
 }
@@ -129,7 +154,15 @@ fn sigint_while_paced_ends_at_once() {
     let dir = tempfile::tempdir().unwrap();
     // A paced 30 s run: without the signal it would take 30 s.
     let child = Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["--omega", "9", "--t-end", "30", "--realtime", "--connect", CLOSED])
+        .args([
+            "--omega",
+            "9",
+            "--t-end",
+            "30",
+            "--realtime",
+            "--connect",
+            CLOSED,
+        ])
         .args(["--rrd", "a.rrd", "--mcap", "a.mcap"])
         .current_dir(dir.path())
         .stdout(Stdio::piped())
@@ -139,7 +172,10 @@ fn sigint_while_paced_ends_at_once() {
     std::thread::sleep(Duration::from_secs(2));
     let start = Instant::now();
     // SAFETY: kill(2) on the child's pid, which has not been waited for.
-    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) }, 0);
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
     let (output, elapsed) = finish_within(child, start, Duration::from_secs(5));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
@@ -154,7 +190,15 @@ fn realtime_pacing_stops_once_the_viewer_is_unreachable() {
     let dir = tempfile::tempdir().unwrap();
     let start = Instant::now();
     let child = Command::new(env!("CARGO_BIN_EXE_whirl"))
-        .args(["--omega", "9", "--t-end", "30", "--realtime", "--connect", CLOSED])
+        .args([
+            "--omega",
+            "9",
+            "--t-end",
+            "30",
+            "--realtime",
+            "--connect",
+            CLOSED,
+        ])
         .args(["--rrd", "a.rrd", "--mcap", "a.mcap"])
         .current_dir(dir.path())
         .stdout(Stdio::piped())
@@ -173,6 +217,32 @@ fn realtime_without_a_live_viewer_is_refused() {
     let (output, _) = finish_within(child, Instant::now(), Duration::from_secs(10));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("--realtime") && stderr.contains("--connect"), "{stderr}");
+    assert!(
+        stderr.contains("--realtime") && stderr.contains("--connect"),
+        "{stderr}"
+    );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn spawn_without_a_rerun_binary_is_reported_at_once_with_the_files_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let start = Instant::now();
+    let child = Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args([
+            "--omega", "9", "--t-end", "2", "--spawn", "--rrd", "a.rrd", "--mcap", "a.mcap",
+        ])
+        // A PATH with no `rerun` on it.
+        .env("PATH", dir.path())
+        .current_dir(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (output, _) = finish_within(child, start, bound());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("could not spawn"), "{stderr}");
+    assert!(dir.path().join("a.rrd").is_file() && dir.path().join("a.mcap").is_file());
+    no_partial(dir.path());
 }

@@ -169,13 +169,14 @@ impl LiveHandle {
 fn broken(grpc: &GrpcSink, url: &str, started: Instant) -> Option<String> {
     match grpc.status() {
         GrpcSinkConnectionState::Connected => None,
-        GrpcSinkConnectionState::Connecting { .. } => (started.elapsed() > CONNECT_TIMEOUT)
-            .then(|| {
+        GrpcSinkConnectionState::Connecting { .. } => {
+            (started.elapsed() > CONNECT_TIMEOUT).then(|| {
                 format!(
                     "no Rerun viewer at {url}: not connected after {} s",
                     CONNECT_TIMEOUT.as_secs()
                 )
-            }),
+            })
+        }
         GrpcSinkConnectionState::Disconnected(Ok(())) => {
             Some(format!("the viewer at {url} closed the connection"))
         }
@@ -249,7 +250,10 @@ fn forward(grpc: GrpcSink, url: &str, shared: &Shared) {
             // Connected and flushed: dropping closes the stream at once.
             drop(grpc);
         }
-        Err(e) => fail(grpc, format!("the viewer at {url} did not take the run: {e}")),
+        Err(e) => fail(
+            grpc,
+            format!("the viewer at {url} did not take the run: {e}"),
+        ),
     }
 }
 

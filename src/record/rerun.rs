@@ -14,8 +14,8 @@
 
 use super::atomic::AtomicFile;
 use super::error::RecordError;
-use super::live::{LiveHandle, LiveSink, Pace};
 use super::layout::{PlotLine, plots, series_names, series_values};
+use super::live::{LiveHandle, LiveSink, Pace};
 use super::run::{FollowedRun, RecordedRun};
 use super::style::{
     BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, TRAIL_COLOR, tension_color, trail,
@@ -306,7 +306,9 @@ pub fn write_following<S: Sample>(
     delivered.map_err(RecordError::Live)
 }
 
-fn rerun_application_id(id: &str) -> Result<::rerun::external::re_log_types::ApplicationId, RecordError> {
+fn rerun_application_id(
+    id: &str,
+) -> Result<::rerun::external::re_log_types::ApplicationId, RecordError> {
     ::rerun::external::re_log_types::ApplicationId::try_new(id).map_err(rerun_error)
 }
 
@@ -539,8 +541,10 @@ impl<'a, S: Sample> TrackRows<'a, S> {
         let indices = self.track.indices();
         let ready = indices.partition_point(|&k| trajectory.samples[k].time() <= limit);
         let all = self.track.complete() && ready == indices.len();
-        self.scene.log(rec, view, &self.track, ready, flush || all)?;
-        self.series.log(rec, view, &self.track, ready, flush || all)?;
+        self.scene
+            .log(rec, view, &self.track, ready, flush || all)?;
+        self.series
+            .log(rec, view, &self.track, ready, flush || all)?;
         if let Some((error, sent)) = &mut self.error {
             error.update(reference, &self.track);
             let ready = error

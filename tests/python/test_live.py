@@ -154,3 +154,21 @@ def test_a_second_run_with_another_layout_gets_its_own_application(tmp_path: Pat
     printed = entities(got)
     assert '"webdyn:whirl:ode-engine"' in printed
     assert '"webdyn:whirl:ode"' in printed
+
+
+def test_spawn_without_a_display_ends_in_time_with_the_files_written(tmp_path: Path) -> None:
+    # The pinned viewer on PATH, but no display: the viewer `--spawn` starts exits at once
+    # and nothing ever listens (before, the command hung with its .rrd left `.partial`).
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    start = time.monotonic()
+    run = subprocess.run(
+        [str(binary("whirl")), "--spawn", "--rrd", "a.rrd", "--mcap", "a.mcap"],
+        cwd=tmp_path, capture_output=True, text=True, env=env,
+        timeout=BOUND_AFTER_RUN + 60,
+    )
+    elapsed = time.monotonic() - start
+    assert run.returncode == 1, run.stderr
+    assert "live viewer" in run.stderr, run.stderr
+    assert elapsed < BOUND_AFTER_RUN, f"{elapsed:.1f} s"
+    assert (tmp_path / "a.rrd").stat().st_size > 0 and (tmp_path / "a.mcap").stat().st_size > 0
+    no_partial(tmp_path)
