@@ -28,6 +28,7 @@ fn main() {
         mcap: Some(dir.join("run.mcap")),
         live: Live::None,
         log_hz: record::DEFAULT_LOG_HZ,
+        realtime: false,
     };
     let time = |f: &mut dyn FnMut()| {
         let start = Instant::now();
