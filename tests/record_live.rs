@@ -103,10 +103,13 @@ fn closed_port_ends_after_the_connect_timeout_with_every_file_written() {
 
 fn webdyn_rrd_messages(file: std::fs::File) -> usize {
     use rerun::external::re_log_encoding::DecoderApp;
-    DecoderApp::decode_eager(std::io::BufReader::new(file))
-        .unwrap()
-        .map(|m| m.unwrap())
-        .count()
+    let mut count = 0;
+    for message in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
+        // Every message decodes, to the end of the file.
+        message.unwrap();
+        count += 1;
+    }
+    count
 }
 
 #[test]
