@@ -106,7 +106,7 @@ fn webdyn_rrd_messages(file: std::fs::File) -> usize {
     let mut count = 0;
     for message in DecoderApp::decode_eager(std::io::BufReader::new(file)).unwrap() {
         // Every message decodes, to the end of the file.
-        message.unwrap();
+        let _ = message.unwrap();
         count += 1;
     }
     count
