@@ -273,6 +273,7 @@ fn run_scene<'py>(
             mcap,
             live: record::rerun::Live::None,
             log_hz,
+            realtime: false,
         },
         figures,
     };
