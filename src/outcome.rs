@@ -51,6 +51,8 @@ pub enum Event {
         t: f64,
         /// Index of the strand.
         strand: usize,
+        /// Where the body is, m: on the circle where the strand has its natural length.
+        position: [f64; 3],
     },
 }
 

@@ -10,10 +10,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use serde_json::{Value, json};
 use std::path::PathBuf;
+use webdyn::cli::results::{end_json, event_json, stats_json};
 use webdyn::motion::{self, Motion, SolverChoice};
-use webdyn::outcome::{Event, Outcome};
+use webdyn::outcome::Outcome;
 use webdyn::record::{self, RecordOptions, RecordedRun};
-use webdyn::trajectory::{RunEnd, Sample};
+use webdyn::trajectory::Sample;
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scene, m)?)?;
@@ -185,18 +186,11 @@ fn solved<M: Motion>(scene: &M, outcome: &Outcome<M::Sample>, figures: bool) -> 
             data[c * samples + k] = value;
         }
     }
-    let stats = &outcome.stats;
     let meta = json!({
         "solver": trajectory.solver.name(),
         "sample_dt": trajectory.sample_dt,
         "end": end_json(&trajectory.end),
-        "stats": {
-            "steps": stats.steps,
-            "rhs_evaluations": stats.rhs_evaluations,
-            "step": stats.step,
-            "constraint_drift": stats.constraint_drift,
-            "wall_time": stats.wall_time,
-        },
+        "stats": stats_json(&outcome.stats),
         "events": outcome.events.iter().map(event_json).collect::<Vec<_>>(),
         "summary": figures.then(|| scene.summary(outcome)),
         "frequency_hz": if figures { scene.frequency(trajectory) } else { None },
@@ -208,29 +202,6 @@ fn solved<M: Motion>(scene: &M, outcome: &Outcome<M::Sample>, figures: bool) -> 
         samples,
         data,
         meta,
-    }
-}
-
-fn end_json(end: &RunEnd) -> Value {
-    match end {
-        RunEnd::Completed => json!({"kind": "completed"}),
-        RunEnd::Halted { t, position } => json!({"kind": "halted", "t": t, "position": position}),
-        RunEnd::Failed { t, reason } => json!({"kind": "failed", "t": t, "reason": reason}),
-    }
-}
-
-fn event_json(event: &Event) -> Value {
-    match event {
-        Event::Switch(s) => json!({
-            "kind": "switch", "t": s.t, "position": s.position,
-            "phi_before": s.phi_before, "phi_after": s.phi_after,
-        }),
-        Event::Halt { t, position } => json!({"kind": "halt", "t": t, "position": position}),
-        Event::Contact(c) => json!({
-            "kind": "contact", "t": c.start, "position": c.position,
-            "end": c.end, "max_height": c.max_height,
-        }),
-        Event::Strand { t, strand } => json!({"kind": "strand", "t": t, "strand": strand}),
     }
 }
 

@@ -4,8 +4,10 @@
 //! message and an exit code (0 success, 2 bad input with nothing written, 1 a run that
 //! failed after writing what it had).
 
+pub mod events;
 pub mod network;
 mod progress;
+pub mod results;
 pub mod shake;
 pub mod sweep;
 pub mod vibrate;
@@ -87,6 +89,25 @@ pub struct CommonArgs {
     /// 10 GB (refused otherwise, with the estimate of its size and time).
     #[arg(long)]
     pub large: bool,
+    // Solver control and machine-readable results (issue 22, item 5): one block.
+    /// ODE relative tolerance, in [1e-14, 1e-2] [default: 1e-10; scene key run.rtol]. The
+    /// ODE solver only: refused with --solver engine and by `network` (fixed steps).
+    #[arg(long, value_name = "RTOL", allow_negative_numbers = true)]
+    pub rtol: Option<f64>,
+    /// ODE absolute tolerance, in [1e-18, 1e-2] [default: 1e-12; scene key run.atol]. The
+    /// ODE solver only, as --rtol.
+    #[arg(long, value_name = "ATOL", allow_negative_numbers = true)]
+    pub atol: Option<f64>,
+    /// Write the run's summary as JSON to FILE (`-`: stdout, the prose summary then goes to
+    /// stderr): the scene, each solver's statistics, end and end state, their agreement,
+    /// the exit code (docs/results.md).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Write every event the solvers located (turning points, halts, touches of the web,
+    /// strands going slack or taut) as CSV to FILE, one row per event and solver
+    /// (docs/results.md).
+    #[arg(long, value_name = "FILE")]
+    pub events: Option<PathBuf>,
 }
 
 impl CommonArgs {
@@ -95,6 +116,17 @@ impl CommonArgs {
         overrides.number("run.t_end", "--t-end", self.t_end);
         overrides.number("run.sample_dt", "--sample-dt", self.sample_dt);
         overrides.number("run.engine_dt", "--dt", self.dt);
+        overrides.number("run.rtol", "--rtol", self.rtol);
+        overrides.number("run.atol", "--atol", self.atol);
+    }
+
+    /// The tolerance flags given (`--rtol`, `--atol`), for the refusals of a run without
+    /// an adaptive ODE solver.
+    pub fn tolerance_flags(&self) -> Vec<&'static str> {
+        [("--rtol", self.rtol), ("--atol", self.atol)]
+            .into_iter()
+            .filter_map(|(flag, v)| v.map(|_| flag))
+            .collect()
     }
 
     /// Does this run use the ODE solver?
@@ -157,6 +189,8 @@ impl CommonArgs {
             ("--csv", &self.csv),
             ("--rrd", &self.rrd),
             ("--mcap", &self.mcap),
+            ("--json", &self.json),
+            ("--events", &self.events),
         ] {
             if let Some(path) = given {
                 check_folder_exists(flag, path)?;
@@ -168,6 +202,12 @@ impl CommonArgs {
                 if !outputs.iter().any(|(_, p)| *p == path) {
                     outputs.push(("--csv", path));
                 }
+            }
+        }
+        for (flag, given) in [("--json", &self.json), ("--events", &self.events)] {
+            if let Some(path) = given {
+                check_output(flag, path)?;
+                outputs.push((flag, path.clone()));
             }
         }
         if let Some(hz) = self.log_hz
@@ -273,6 +313,13 @@ pub fn run_with<M: Motion>(
     if let (SolverChoice::Engine, Some(why)) = (args.solver, unavailable) {
         return Err(CliError::BadInput(format!("--solver engine: {why}")));
     }
+    // The engine steps at a fixed dt: a tolerance would silently do nothing.
+    if let (SolverChoice::Engine, Some(flag)) = (args.solver, args.tolerance_flags().first()) {
+        return Err(CliError::BadInput(format!(
+            "{flag}: --solver engine runs no ODE solver and the engine has no tolerance (its \
+             step is --dt); leave {flag} out, or run --solver ode or both"
+        )));
+    }
     // The work checks weigh values together; the message names where they came from.
     let origin = args.scene.as_ref().map_or_else(
         || "the flags and the paper's defaults".to_string(),
@@ -362,9 +409,33 @@ pub fn run_with<M: Motion>(
         .map(|outcome| write_csv(args, &outcome.trajectory))
         .collect();
     written.push(extra(&runs));
+    if let Some(path) = &args.events {
+        written.push(write_events(path, &runs));
+    }
     if let Some(recorded) = recorded {
         written.push(report_recordings(&options, recorded));
     }
+    let result = outcome_of(&runs, written);
+    // The summary last, as it says the exit code: its own failure is the command's.
+    if let Some(path) = &args.json {
+        let summary = results::summary(scene, args.scene.as_deref(), args.solver, &runs, &result);
+        let json = results::write(path, &summary).map_err(|e| {
+            CliError::RunFailed(format!("--json {}: writing failed: {e}", path.display()))
+        });
+        if json.is_ok() && !record::is_stdout(path) {
+            say(&format!("wrote {}\n", path.display()));
+        }
+        return result.and(json);
+    }
+    result
+}
+
+/// The command's result once its outputs are `written`: the first failure to write, else
+/// a failed run, else an interruption.
+fn outcome_of<S: Sample>(
+    runs: &motion::Runs<S>,
+    written: Vec<Result<(), CliError>>,
+) -> Result<(), CliError> {
     written.into_iter().collect::<Result<Vec<()>, _>>()?;
     for outcome in runs.outcomes() {
         failure(&outcome.trajectory)?;
@@ -376,6 +447,15 @@ pub fn run_with<M: Motion>(
             "interrupted while the outputs were being written; they were finished first".into(),
         ));
     }
+    Ok(())
+}
+
+/// Write `--events FILE`: every located event of the runs.
+fn write_events<S: Sample>(path: &Path, runs: &motion::Runs<S>) -> Result<(), CliError> {
+    let rows = events::write(path, runs.outcomes()).map_err(|e| {
+        CliError::RunFailed(format!("--events {}: writing failed: {e}", path.display()))
+    })?;
+    say(&format!("wrote {} ({rows} events)\n", path.display()));
     Ok(())
 }
 

@@ -82,6 +82,14 @@ pub struct NetworkArgs {
 
 /// Load the scene and apply the flags.
 pub fn scene(args: &NetworkArgs) -> Result<NetworkScene, CliError> {
+    // Both of the network's solvers step at a fixed dt: a tolerance would do nothing.
+    if let Some(flag) = args.common.tolerance_flags().first() {
+        return Err(CliError::BadInput(format!(
+            "{flag}: the network has no ODE tolerance — its reference integrator is velocity \
+             Verlet at a fixed step (ω·dt = 0.25 for its fastest mode) and the engine steps \
+             at --dt; leave {flag} out"
+        )));
+    }
     let mut overrides = Overrides::default();
     args.common.overrides(&mut overrides);
     let path = |p: &Option<PathBuf>| p.as_ref().map(|p| p.display().to_string());

@@ -333,6 +333,7 @@ pub fn solve_outcome(
             .map(|e| Event::Strand {
                 t: e.t,
                 strand: e.index,
+                position: [e.y[0], e.y[1], 0.0],
             })
             .collect(),
     }
