@@ -43,7 +43,8 @@ class SolverRun:
         (m), ``wall_time`` (s).
     events : list of dict
         The run's discrete events in time order, each with ``kind`` (``switch``, ``halt``,
-        ``contact``, ``strand``) and ``t`` (s).
+        ``contact``, ``strand``), ``t`` (s) and ``position`` (m), as the command line's
+        ``--events`` rows (docs/results.md).
     summary : str
         The command line's summary of this solver's run.
     frequency_hz : float or None

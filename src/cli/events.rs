@@ -38,7 +38,10 @@ pub fn kind(event: &Event) -> &'static str {
 
 /// One event's row, in the order of [`COLUMNS`] after `t,solver,kind`.
 fn fields(event: &Event) -> [String; 8] {
-    let num = |v: f64| v.to_string();
+    // `{:?}` keeps a decimal point or an exponent on every number (`0.0`, not `0`), so a
+    // reader infers the same float dtype for each column whatever the run (pandas read a
+    // column of `0` as integers); it is the shortest text that reads back as the same f64.
+    let num = |v: f64| format!("{v:?}");
     let none = String::new;
     let at = |p: &[f64; 3]| [num(p[0]), num(p[1]), num(p[2])];
     match event {
@@ -76,7 +79,7 @@ pub fn write_to<'a, S: Sample + 'a>(
         let solver = outcome.trajectory.solver.name();
         for event in &outcome.events {
             let rest = fields(event).join(",");
-            writeln!(out, "{},{solver},{},{rest}", event.time(), kind(event))?;
+            writeln!(out, "{:?},{solver},{},{rest}", event.time(), kind(event))?;
             rows += 1;
         }
     }
@@ -137,10 +140,10 @@ mod tests {
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], COLUMNS.join(","));
-        assert_eq!(lines[1], "0.5,ode,switch,0.25,0,0,0,0.5,,,");
-        assert_eq!(lines[2], "1,ode,contact,1,2,0,,,,0.125,");
-        assert_eq!(lines[3], "2,ode,strand,0.5,-0.5,0,,,,,3");
-        assert_eq!(lines[4], "3,ode,halt,0.75,0,0,,,,,");
+        assert_eq!(lines[1], "0.5,ode,switch,0.25,0.0,0.0,0.0,0.5,,,");
+        assert_eq!(lines[2], "1.0,ode,contact,1.0,2.0,0.0,,,,0.125,");
+        assert_eq!(lines[3], "2.0,ode,strand,0.5,-0.5,0.0,,,,,3");
+        assert_eq!(lines[4], "3.0,ode,halt,0.75,0.0,0.0,,,,,");
         for line in &lines {
             assert_eq!(line.split(',').count(), COLUMNS.len(), "{line}");
         }
