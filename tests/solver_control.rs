@@ -447,3 +447,54 @@ fn events_list_the_strands_going_slack_or_taut_where_they_reach_their_natural_le
         assert_eq!(events.number(row, "z"), 0.0);
     }
 }
+
+/// A run stopped by SIGTERM (a batch scheduler's time limit) still writes its summary,
+/// which says so: the run's and each solver's end `interrupted`, exit code 1 — the
+/// command's — and the events located before the stop.
+#[test]
+fn json_of_an_interrupted_run_says_interrupted_and_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let child = Command::new(exe("whirl"))
+        .args([
+            "--t-end",
+            "100000",
+            "--sample-dt",
+            "0.5",
+            "--no-record",
+            "--json",
+            "w.json",
+            "--events",
+            "ev.csv",
+        ])
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let sent = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = json(&dir.path().join("w.json"));
+    assert_eq!(summary["end"], "interrupted");
+    assert_eq!(summary["exit_code"], 1);
+    assert!(summary["error"].as_str().unwrap().contains("interrupted"));
+    for solver in ["ode", "engine"] {
+        let end = &summary["solvers"][solver]["end"];
+        assert_eq!(end["kind"], "interrupted", "{solver}: {end}");
+        let t = end["t"].as_f64().unwrap();
+        assert!(t > 0.0 && t < 100_000.0, "{solver} stopped at {t} s");
+    }
+    // The events file was written too, with its header.
+    let events = Table::read(&dir.path().join("ev.csv"));
+    assert_eq!(events.header[0], "t");
+}
