@@ -52,6 +52,8 @@ pub enum Event {
         t: f64,
         /// Index of the strand.
         strand: usize,
+        /// Where the body is, m: on the circle where the strand has its natural length.
+        position: [f64; 3],
     },
     /// A web thread broke: its segment past its kind's breaking strain was removed
     /// (`network`; [`crate::model::network::breaking`]).

@@ -44,7 +44,8 @@ class SolverRun:
     events : list of dict
         The run's discrete events in time order, each with ``kind`` (``switch``, ``halt``,
         ``contact``, ``strand``, ``break``: a network thread's segment broke, with
-        ``thread``, ``segment`` and ``strain``) and ``t`` (s).
+        ``thread``, ``segment`` and ``strain``), ``t`` (s) and ``position`` (m), as the command
+        line's ``--events`` rows (docs/results.md).
     summary : str
         The command line's summary of this solver's run.
     frequency_hz : float or None
