@@ -587,6 +587,8 @@ fn output_case(rng: &mut Rng) -> Result<(), String> {
             let edited: String = lines[..keep].iter().map(|l| format!("{l}\n")).collect();
             let changed = !full.starts_with(&edited);
             std::fs::write(d.join("e.csv"), &edited).unwrap();
+            // The sidecar (the spec digest, the columns) is the full run's.
+            std::fs::copy(d.join("full.csv.meta.json"), d.join("e.csv.meta.json")).unwrap();
             let args = if merge {
                 strings(&["merge", "m.csv", "e.csv", "--spec", "spec.toml"])
             } else {

@@ -262,6 +262,7 @@ fn force_keeps_the_old_table_until_the_first_new_row() {
     let out = run_in(d, "sweep", &["small.toml", "--out", "out.csv"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let old = std::fs::read(d.join("out.csv")).unwrap();
+    let old_meta = std::fs::read(d.join("out.csv.meta.json")).unwrap();
     let child = Command::new(exe("sweep"))
         .args(["long.toml", "--out", "out.csv", "--force", "--threads", "1"])
         .current_dir(d)
@@ -274,13 +275,21 @@ fn force_keeps_the_old_table_until_the_first_new_row() {
     let text = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{text}");
     assert_eq!(std::fs::read(d.join("out.csv")).unwrap(), old, "{text}");
+    assert_eq!(
+        std::fs::read(d.join("out.csv.meta.json")).unwrap(),
+        old_meta,
+        "the old table's sidecar is kept with it"
+    );
     assert!(text.contains("old table is kept"), "{text}");
     let mut names: Vec<String> = std::fs::read_dir(d)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["long.toml", "out.csv", "small.toml"]);
+    assert_eq!(
+        names,
+        ["long.toml", "out.csv", "out.csv.meta.json", "small.toml"]
+    );
     // A --force run that gets its rows replaces the table.
     let out = run_in(d, "sweep", &["small.toml", "--out", "out.csv", "--force"]);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -294,10 +303,9 @@ fn rows_of(text: &str) -> Vec<String> {
     lines.map(str::to_string).collect()
 }
 
-/// The header of a sweep CSV (comment lines and column row, with line breaks).
+/// The header of a sweep CSV (its column row, with its line break).
 fn header_of(text: &str) -> String {
-    let n = text.lines().take_while(|l| l.starts_with('#')).count() + 1;
-    text.split_inclusive('\n').take(n).collect()
+    text.split_inclusive('\n').take(1).collect()
 }
 
 /// Defect 5: --resume kept a CSV another spec wrote (a different base value under the
@@ -329,6 +337,7 @@ fn resume_refuses_a_foreign_spec_and_edited_rows() {
         rows[1].replacen(&format!(",{},", cells0[1]), ",7,", 1),
         rows[1].replace(",ok,", ",maybe,"),
     ];
+    std::fs::copy(d.join("a.csv.meta.json"), d.join("c.csv.meta.json")).unwrap();
     for edit in edits {
         let cut = format!("{header}{}\n{edit}\n", rows[0]);
         std::fs::write(d.join("c.csv"), &cut).unwrap();
@@ -339,7 +348,9 @@ fn resume_refuses_a_foreign_spec_and_edited_rows() {
 
     // The digest is of the normalised spec: with only spacing and comments changed, the
     // spec still resumes its own file.
-    assert!(header.contains("\n# spec digest = "), "{header}");
+    let sidecar = std::fs::read_to_string(d.join("a.csv.meta.json")).unwrap();
+    assert!(sidecar.contains("\"spec_digest\": \""), "{sidecar}");
+    std::fs::write(d.join("b.csv.meta.json"), &sidecar).unwrap();
     std::fs::write(
         &spec,
         format!("# a comment\n\n{}", text.replace(" = ", "=")),
@@ -401,6 +412,9 @@ fn merge_refuses_foreign_shards_and_edited_rows() {
     let omega = row.split(',').nth(1).unwrap().to_string();
     let edited = shard.replacen(&row, &row.replacen(&format!(",{omega},"), ",9,", 1), 1);
     std::fs::write(d.join("e1.csv"), &edited).unwrap();
+    for copy in ["e1", "g1"] {
+        std::fs::copy(d.join("a1.csv.meta.json"), d.join(format!("{copy}.csv.meta.json"))).unwrap();
+    }
     let o = run_in(
         d,
         "sweep",
@@ -470,7 +484,8 @@ fn an_unstarted_sweep_csv_is_treated_as_empty() {
     let o = run_in(d, "sweep", &["s.toml", "--out", "full.csv"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let full = std::fs::read(d.join("full.csv")).unwrap();
-    let header_cut = &full[..40];
+    // Cut inside the column row (the CSV's first line).
+    let header_cut = &full[..full.iter().position(|&b| b == b'\n').unwrap() / 2];
     for (start, extra) in [
         (&b""[..], &["--resume"][..]),
         (header_cut, &["--resume"]),

@@ -35,6 +35,11 @@ fn small() -> PathBuf {
     repo("tests/slurm/small.toml")
 }
 
+/// The sidecar of the sweep table `csv` (its metadata: spec, digest, units).
+fn meta(csv: &Path) -> PathBuf {
+    webdyn::sweep::table::meta_path(csv)
+}
+
 #[test]
 fn four_shards_merged_equal_the_single_run_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
@@ -57,6 +62,11 @@ fn four_shards_merged_equal_the_single_run_byte_for_byte() {
     assert_eq!(
         std::fs::read(&merged).unwrap(),
         std::fs::read(&single).unwrap()
+    );
+    // The sidecar too: the metadata of a merged table is the single run's.
+    assert_eq!(
+        std::fs::read(meta(&merged)).unwrap(),
+        std::fs::read(meta(&single)).unwrap()
     );
     // A missing shard is refused, and nothing is written.
     let partial = dir.path().join("partial.csv");
@@ -111,6 +121,17 @@ fn a_run_cut_in_the_middle_of_a_row_resumes_to_the_same_file() {
     for cut in [bytes.len() / 3, bytes.len() / 2 + 7, bytes.len() - 3] {
         let part = dir.path().join(format!("part{cut}.csv"));
         std::fs::write(&part, &bytes[..cut]).unwrap();
+        // Without its sidecar (the spec digest) a table is not resumed, and is kept.
+        let o = sweep(&[
+            small().to_str().unwrap(),
+            "--out",
+            part.to_str().unwrap(),
+            "--resume",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains("sidecar"), "{}", text(&o));
+        assert_eq!(std::fs::read(&part).unwrap(), &bytes[..cut]);
+        std::fs::copy(meta(&whole), meta(&part)).unwrap();
         run_to(&small(), &part, &["--resume"]);
         assert_eq!(std::fs::read(&part).unwrap(), bytes, "cut at byte {cut}");
     }
@@ -223,6 +244,7 @@ fn bad_specs_exit_2_naming_the_key_and_write_nothing() {
             text(&o)
         );
         assert!(!out.exists(), "{body}: nothing written");
+        assert!(!meta(&out).exists(), "{body}: no sidecar written");
     }
 }
 
@@ -246,10 +268,11 @@ fn a_point_that_fails_is_a_row_with_its_reason() {
         .skip(1)
         .collect();
     assert_eq!(rows.len(), 4);
-    assert!(rows[1].starts_with("1,0.5,1,failed,,"), "{}", rows[1]);
+    assert!(rows[1].starts_with("1,0.5,1.0,failed,,"), "{}", rows[1]);
     assert!(rows[1].contains("run.sample_dt"), "{}", rows[1]);
     for i in [0, 2, 3] {
         assert!(rows[i].contains(",ok,"), "{}", rows[i]);
+        assert!(rows[i].ends_with(",none"), "{}", rows[i]);
     }
 }
 
@@ -352,6 +375,22 @@ fn slurm_scripts_run_the_shards_and_merge_after_them() {
             "{merge}"
         );
     }
+    // A Parquet merge: the merge job passes --format parquet; the shards stay CSV.
+    let o = sweep(&[
+        "slurm",
+        small().to_str().unwrap(),
+        "--tasks",
+        "4",
+        "--out",
+        dir.path().join("small.parquet").to_str().unwrap(),
+        "--format",
+        "parquet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let merge = std::fs::read_to_string(dir.path().join("small.merge.sbatch")).unwrap();
+    assert!(merge.contains(" --format parquet "), "{merge}");
+    assert!(merge.contains("small.parquet"), "{merge}");
+    assert!(merge.contains("small.shard-3-of-4.csv"), "{merge}");
     // More tasks than points is refused.
     let o = sweep(&["slurm", small().to_str().unwrap(), "--tasks", "100"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
@@ -485,4 +524,166 @@ fn a_polar_start_is_the_cartesian_start_it_names() {
     }
     // The tangential speed is perpendicular to the radius: no radial velocity.
     assert!((i.x * i.vx + i.y * i.vy).abs() < 1e-15);
+}
+
+/// Issue 22, item 4: the table opens with no reader options. Its first line is the column
+/// row (no `#` lines, which made `pandas.read_csv` fail), the metadata is in the sidecar,
+/// and a column's type does not depend on the grid: `whirl.omega` over `[8, 9]` and over an
+/// integer range is written as floats (`8.0`), as over floats; `reason` is `none` on an
+/// ok row. Before, the first two grids gave an integer column and `reason` was empty.
+#[test]
+fn tables_have_a_column_row_first_a_sidecar_and_grid_independent_types() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut omegas = Vec::new();
+    for (name, axis) in [
+        ("list", "[8, 9]"),
+        ("range", "{ from = 8, to = 10, n = 3 }"),
+        ("floats", "[8.0, 9.5]"),
+    ] {
+        let spec = dir.path().join(format!("{name}.toml"));
+        std::fs::write(
+            &spec,
+            format!(
+                "motion = \"whirl\"\noutcomes = [\"z_max_m\", \"contacts\"]\n[base.run]\nt_end = 0.2\n\
+                 [axes]\n\"whirl.omega\" = {axis}\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.path().join(format!("{name}.csv"));
+        run_to(&spec, &out, &[]);
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("point,whirl.omega,status,z_max_m,contacts,reason")
+        );
+        for line in lines {
+            let cells: Vec<&str> = line.split(',').collect();
+            assert!(cells[1].contains('.'), "{name}: a float axis cell: {line}");
+            assert!(cells[3].contains(['.', 'e']), "{name}: a float: {line}");
+            assert!(cells[4].parse::<u64>().is_ok(), "{name}: a count: {line}");
+            assert_eq!((cells[2], cells[5]), ("ok", "none"), "{name}: {line}");
+            omegas.push(cells[1].to_string());
+        }
+        let meta = webdyn::sweep::table::Meta::read(&out).unwrap().unwrap();
+        let names: Vec<&str> = meta.columns.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(
+            names,
+            ["point", "whirl.omega", "status", "z_max_m", "contacts", "reason"]
+        );
+        assert_eq!(meta.columns[1].dtype.as_deref(), Some("float64"), "{name}");
+        assert_eq!(meta.columns[3].unit, "m");
+        assert_eq!(meta.points, text.lines().count() - 1);
+    }
+    assert_eq!(
+        omegas,
+        ["8.0", "9.0", "8.0", "9.0", "10.0", "8.0", "9.5"],
+        "the spec's values, as floats"
+    );
+}
+
+/// An integer scene key keeps integer cells: `vibrate.strings` refuses a float, so the
+/// probe of `Spec::float_axes` leaves it int64.
+#[test]
+fn an_integer_scene_key_stays_an_integer_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("n.toml");
+    std::fs::write(
+        &spec,
+        "motion = \"vibrate\"\noutcomes = [\"linear_frequency_x_hz\"]\n[base.run]\nt_end = 0.01\n\
+         [axes]\n\"vibrate.strings\" = [3, 4]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("n.csv");
+    run_to(&spec, &out, &[]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let cells: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    assert_eq!(cells, ["3", "4"]);
+    let meta = webdyn::sweep::table::Meta::read(&out).unwrap().unwrap();
+    assert_eq!(meta.columns[1].dtype.as_deref(), Some("int64"));
+}
+
+/// A table of the old format (metadata in `#` lines) is refused by --resume and merge
+/// with the reason, and left as it was.
+#[test]
+fn old_tables_with_comment_lines_are_refused_by_resume_and_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = dir.path().join("old.csv");
+    let old_text = "# webdyn sweep small.toml: motion whirl, solver ode\n# points = 24\n\
+                point,whirl.omega,whirl.initial[1],status,z_max_m,reason\n0,5,0.01,ok,0.1,\n";
+    std::fs::write(&old, old_text).unwrap();
+    let o = sweep(&[
+        small().to_str().unwrap(),
+        "--out",
+        old.to_str().unwrap(),
+        "--resume",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("older webdyn"), "{}", text(&o));
+    let merged = dir.path().join("m.csv");
+    let o = sweep(&["merge", merged.to_str().unwrap(), old.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("older webdyn"), "{}", text(&o));
+    assert_eq!(std::fs::read_to_string(&old).unwrap(), old_text);
+    assert!(!merged.exists());
+}
+
+/// `--format parquet`: the run and the merge of four CSV shards write the same Parquet
+/// file byte for byte, leave no working file behind, and refuse --resume and --shard
+/// (which need the CSV) with exit 2.
+#[test]
+fn parquet_tables_from_a_run_and_from_merged_shards_are_equal() {
+    let dir = tempfile::tempdir().unwrap();
+    let single = dir.path().join("single.parquet");
+    run_to(&small(), &single, &["--format", "parquet"]);
+    let bytes = std::fs::read(&single).unwrap();
+    assert_eq!(&bytes[..4], b"PAR1");
+    assert_eq!(&bytes[bytes.len() - 4..], b"PAR1");
+    let listed = |dir: &Path| {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(listed(dir.path()), ["single.parquet"], "no working file left");
+    // Refused without --force; replaced with it.
+    let o = sweep(&[
+        small().to_str().unwrap(),
+        "--out",
+        single.to_str().unwrap(),
+        "--format",
+        "parquet",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    run_to(&small(), &single, &["--format", "parquet", "--force"]);
+    assert_eq!(std::fs::read(&single).unwrap(), bytes);
+    let mut args = vec!["merge".to_string()];
+    let merged = dir.path().join("merged.parquet");
+    args.push(merged.to_str().unwrap().into());
+    for i in 0..4 {
+        let shard = dir.path().join(format!("s{i}.csv"));
+        run_to(&small(), &shard, &["--shard", &format!("{i}/4")]);
+        args.push(shard.to_str().unwrap().into());
+    }
+    args.extend(["--format".into(), "parquet".into()]);
+    let o = sweep(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::read(&merged).unwrap(), bytes);
+    for extra in [&["--resume"][..], &["--shard", "0/2"]] {
+        let out = dir.path().join("refused.parquet");
+        let mut args = vec![
+            small().to_str().unwrap().to_string(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+            "--format".into(),
+            "parquet".into(),
+        ];
+        args.extend(extra.iter().map(|s| s.to_string()));
+        let o = sweep(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", text(&o));
+        assert!(text(&o).contains("csv"), "{extra:?}: {}", text(&o));
+        assert!(!out.exists());
+    }
 }

@@ -52,6 +52,7 @@ fn run_sweep(
         }
         let options = Options {
             out,
+            format: webdyn::sweep::Format::Csv,
             shard: Shard::WHOLE,
             existing: Existing::Replace,
             threads,

@@ -31,8 +31,12 @@ def test_sweep_equals_the_sweep_command(cli, tmp_path):
     assert done.returncode == 0, done.stderr
     frame = webdyn.sweep(spec, out=tmp_path / "py.csv")
     assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
-    expected = pd.read_csv(tmp_path / "cli.csv", comment="#")
+    # The table reads with no options (its metadata is in the sidecar, not in # lines).
+    expected = pd.read_csv(tmp_path / "cli.csv")
     pd.testing.assert_frame_equal(frame, expected)
+    assert (tmp_path / "py.csv.meta.json").read_bytes() == (tmp_path / "cli.csv.meta.json").read_bytes()
+    assert frame.attrs["meta"] == webdyn.read_meta(tmp_path / "cli.csv")
+    assert [c["name"] for c in frame.attrs["meta"]["columns"]] == list(frame.columns)
     assert len(frame) == 18 and (frame["status"] == "ok").all()
     # Some points of this grid touch the web and some do not: the table is not trivial.
     assert frame["touches_web"].any() and not frame["touches_web"].all()

@@ -20,7 +20,7 @@ nothing half-written. Computations release the GIL.
 from . import model
 from ._run import Result, SolverRun, run
 from ._scene import Scene
-from ._sweep import Measure, outcomes, sweep
+from ._sweep import Measure, outcomes, read_meta, sweep
 from ._webdyn import MOTIONS, SceneError, SolverError, __version__
 
 __all__ = [
@@ -34,6 +34,7 @@ __all__ = [
     "__version__",
     "model",
     "outcomes",
+    "read_meta",
     "run",
     "sweep",
 ]

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from typing import Any, List, Mapping, NamedTuple, Optional, Union
@@ -18,7 +19,7 @@ class Measure(NamedTuple):
     name: str
     """The column name; its suffix is the unit (``_m``, ``_s``, ``_hz``, ``_deg``, ``_j``)."""
     unit: str
-    """The unit, as the CSV's header comments write it."""
+    """The unit, as the table's sidecar (``PATH.meta.json``) writes it."""
     needs: str
     """Which runs it needs: ``any``, ``ode``, ``engine``, ``both`` or ``model`` (none)."""
     about: str
@@ -47,8 +48,9 @@ def sweep(
         A relative ``scene`` is resolved against the spec file's folder (the current
         folder for text and dicts).
     out : path, optional
-        Also keep the CSV there (the ``sweep`` command's file, byte for byte); by default
-        it is written to a temporary folder and removed.
+        Also keep the CSV there, and its sidecar ``out + ".meta.json"`` (the ``sweep``
+        command's files, byte for byte); by default they are written to a temporary
+        folder and removed.
     threads : int, optional
         Worker threads (default: all cores).
     large : bool
@@ -59,9 +61,11 @@ def sweep(
     -------
     pandas.DataFrame
         The ``sweep`` command's rows and columns: ``point``, the axis keys, ``status``
-        (``ok``/``failed``), the measures, ``reason``. ``df.attrs["header"]`` holds the
-        CSV's comment lines (spec, digest, each measure's unit); ``df.attrs["failed"]``
-        and ``df.attrs["wall_time_s"]`` the run's counts.
+        (``ok``/``failed``), the measures, ``reason`` (``none`` on an ok row), read by
+        ``pandas.read_csv`` with no options. ``df.attrs["meta"]`` holds the table's
+        sidecar (the spec, its digest, the webdyn version, each column's unit, type and
+        meaning: :func:`read_meta`); ``df.attrs["failed"]`` and ``df.attrs["wall_time_s"]``
+        the run's counts.
 
     Raises
     ------
@@ -85,13 +89,20 @@ def sweep(
     with tempfile.TemporaryDirectory(prefix="webdyn-sweep-") as tmp:
         path = os.fspath(out) if out is not None else os.path.join(tmp, "sweep.csv")
         points, failed, wall_time = _webdyn.run_sweep(origin, text, path, threads, large)
-        with open(path, encoding="utf-8") as f:
-            lines = f.readlines()
-        header = [line.rstrip("\n") for line in lines if line.startswith("#")]
-        comments = len(header)
-        frame = pd.read_csv(path, skiprows=comments, keep_default_na=False, na_values=[""])
-    frame.attrs["header"] = header
+        frame = pd.read_csv(path)
+        meta = read_meta(path)
+    frame.attrs["meta"] = meta
     frame.attrs["points"] = points
     frame.attrs["failed"] = failed
     frame.attrs["wall_time_s"] = wall_time
     return frame
+
+
+def read_meta(table: PathLike) -> dict:
+    """The sidecar of the sweep table ``table`` (``table + ".meta.json"``, which the
+    ``sweep`` command writes beside its CSV) as a dict: ``format``, ``webdyn`` (the
+    version that wrote it), ``spec``, ``motion``, ``solver``, ``points``, ``spec_digest``
+    and ``columns``, one ``{"name", "unit", "dtype" (where the table fixes it), "about"}``
+    per CSV column, in order."""
+    with open(os.fspath(table) + ".meta.json", encoding="utf-8") as f:
+        return json.load(f)

@@ -52,6 +52,10 @@ pub struct RunArgs {
     /// Worker threads [default: all cores; at most 4 per core and one per point to run].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
+    /// The table's format: csv (rows as they finish, metadata in FILE.meta.json; resumes)
+    /// or parquet (typed columns, metadata inside; written when the sweep ends).
+    #[arg(long, value_name = "FORMAT", default_value = "csv")]
+    pub format: sweep::Format,
 }
 
 /// The subcommands.
@@ -62,15 +66,18 @@ pub enum SweepCommand {
     /// Join shard outputs into OUT: every grid point exactly once, in grid order — the same
     /// bytes as the single-machine run.
     Merge {
-        /// The merged CSV.
+        /// The merged table.
         out: PathBuf,
         /// The shard CSVs.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
-        /// The spec the shards were run from: their header must be its (spec digest
+        /// The spec the shards were run from: their sidecar must be its (spec digest
         /// included) and every row's axis values its point's.
         #[arg(long, value_name = "SPEC")]
         spec: Option<PathBuf>,
+        /// The merged table's format: csv (with OUT.meta.json) or parquet.
+        #[arg(long, value_name = "FORMAT", default_value = "csv")]
+        format: sweep::Format,
     },
     /// Write the Slurm array job for SPEC (one task per shard, then a merge job that
     /// depends on them) and, with --submit, submit it.
@@ -118,6 +125,10 @@ pub enum SweepCommand {
         /// Partition of the merge job [default: --partition].
         #[arg(long, value_name = "P")]
         merge_partition: Option<String>,
+        /// The merged table's format: csv (with its .meta.json sidecar) or parquet (the
+        /// shards stay CSV, so that a resubmitted task resumes).
+        #[arg(long, value_name = "FORMAT", default_value = "csv")]
+        format: sweep::Format,
         /// CPUs per task (each task runs that many threads).
         #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
         cpus_per_task: u16,
@@ -156,10 +167,15 @@ fn default_out(spec: &Path) -> PathBuf {
 /// Run the `sweep` command.
 pub fn run(args: SweepArgs) -> Result<(), CliError> {
     match args.command {
-        Some(SweepCommand::Merge { out, shards, spec }) => {
+        Some(SweepCommand::Merge {
+            out,
+            shards,
+            spec,
+            format,
+        }) => {
             super::check_folder_exists("merge OUT", &out)?;
             let spec = spec.map(|s| sweep::load(&s)).transpose()?;
-            let points = sweep::merge(&out, &shards, spec.as_ref())?;
+            let points = sweep::merge(&out, &shards, spec.as_ref(), format)?;
             eprintln!(
                 "sweep: merged {} shards, {points} points → {}",
                 shards.len(),
@@ -190,6 +206,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
             sbatch_option,
             merge_time,
             merge_partition,
+            format,
         }) => {
             if let Some(out) = &out {
                 super::check_folder_exists("--out", out)?;
@@ -209,6 +226,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
                 })?,
                 spec: absolute(&spec),
                 out,
+                format,
                 tasks: tasks as usize,
                 cpus_per_task: cpus_per_task as usize,
                 partition,
@@ -303,6 +321,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
                 &spec,
                 &Options {
                     out: out.clone(),
+                    format: r.format,
                     shard,
                     existing: if r.resume {
                         Existing::Resume

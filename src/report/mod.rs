@@ -283,6 +283,7 @@ fn foreign_file(dir: &Path, top: bool) -> Option<PathBuf> {
             is_file
                 && (name.ends_with(".png")
                     || name.ends_with(".csv")
+                    || name.ends_with(".csv.meta.json")
                     || (top && name == "README.md"))
         };
         if !ours {
@@ -347,6 +348,7 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
     let (damping, damping_run) = sweeps::shake_dissipation(dir, quick)?;
     for run in [&orbit_run, &stab_run, &contact_run, &damping_run] {
         files.push(run.csv.clone());
+        files.push(crate::sweep::table::meta_path(&run.csv));
     }
     let mut conclusions = sweep_figures(dir, &orbits, &stab, &contacts, &damping)?;
     conclusions.grids = grid_texts(

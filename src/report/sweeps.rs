@@ -47,6 +47,7 @@ pub fn run(dir: &Path, name: &str, quick: bool) -> Result<SweepRun, String> {
         &spec,
         &Options {
             out: csv.clone(),
+            format: sweep::Format::Csv,
             shard: Shard::WHOLE,
             existing: Existing::Replace,
             threads: None,

@@ -436,26 +436,38 @@ fn passive_csv(cells: &[PassiveCell]) -> String {
             out,
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             c.strings,
-            c.stretch,
-            c.ratio,
+            float(c.stretch),
+            float(c.ratio),
             c.start.name(),
-            c.amplitude,
-            c.transfer,
-            c.transfer_exact,
-            c.start_exact,
+            float(c.amplitude),
+            float(c.transfer),
+            float(c.transfer_exact),
+            float(c.start_exact),
             c.slack_events,
-            c.largest_strain,
+            float(c.largest_strain),
             u8::from(c.largest_strain > MAJOR_AMPULLATE_BREAKING_STRAIN),
-            c.t_reached,
+            float(c.t_reached),
             u8::from(c.completed)
         );
     }
     out
 }
 
-/// A value or an empty CSV field.
+/// A value ([`float`]) or an empty CSV field.
 fn optional(x: Option<f64>) -> String {
-    x.map(|x| x.to_string()).unwrap_or_default()
+    x.map(float).unwrap_or_default()
+}
+
+/// A float CSV field that every reader types as a float whatever the grid: the shortest
+/// round-trip form, with `.0` on a whole number (`10.0`). A column of whole values
+/// written `10` read as integers in one table and as floats in another (`t_reached`).
+pub(super) fn float(x: f64) -> String {
+    let text = x.to_string();
+    if text.contains(['.', 'e']) || !x.is_finite() {
+        text
+    } else {
+        text + ".0"
+    }
 }
 
 fn active_csv(cells: &[ActiveCell]) -> String {
@@ -467,20 +479,20 @@ fn active_csv(cells: &[ActiveCell]) -> String {
             out,
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             c.strings,
-            c.stretch,
-            c.ratio,
-            c.growth,
-            c.in_plane_share,
-            c.normal_amplitude,
+            float(c.stretch),
+            float(c.ratio),
+            float(c.growth),
+            float(c.in_plane_share),
+            float(c.normal_amplitude),
             optional(c.takeoff_periods),
             optional(c.takeoff_normal_amplitude),
             optional(c.takeoff_strain),
-            c.largest_strain,
+            float(c.largest_strain),
             u8::from(c.largest_strain > MAJOR_AMPULLATE_BREAKING_STRAIN),
             optional(c.breaking_periods),
             optional(c.breaking_normal_amplitude),
             optional(c.breaking_growth),
-            c.t_reached,
+            float(c.t_reached),
             u8::from(c.completed)
         );
     }
@@ -495,11 +507,13 @@ fn growth_csv(cells: &[ActiveCell]) -> String {
         for (k, (growth, normal)) in c.history.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "{},{},{},{},{growth},{normal}",
+                "{},{},{},{},{},{}",
                 c.strings,
-                c.stretch,
-                c.ratio,
-                k + 1
+                float(c.stretch),
+                float(c.ratio),
+                k + 1,
+                float(*growth),
+                float(*normal)
             );
         }
     }

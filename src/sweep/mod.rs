@@ -8,6 +8,7 @@
 //! before it are done: a run killed at any moment (a scheduler's time limit) leaves a
 //! valid prefix, and `--resume` continues after it.
 
+pub mod parquet;
 pub mod slurm;
 pub mod spec;
 pub mod table;
@@ -101,6 +102,18 @@ pub const LARGE_GRID_POINTS: usize = 10_000_000;
 /// points left to run).
 pub const MAX_THREADS_PER_CORE: usize = 4;
 
+/// The format of a sweep's table (`--format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Format {
+    /// CSV with its sidecar `PATH.meta.json` ([`table`]): rows appended as they finish,
+    /// so a stopped run resumes and shards merge.
+    #[default]
+    Csv,
+    /// Parquet, typed columns and the sidecar in its key-value metadata ([`parquet`]):
+    /// written once the sweep (or merge) ends.
+    Parquet,
+}
+
 /// What to do with an output file that exists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Existing {
@@ -115,8 +128,10 @@ pub enum Existing {
 /// How to run a sweep.
 #[derive(Debug, Clone)]
 pub struct Options {
-    /// The CSV written.
+    /// The table written.
     pub out: PathBuf,
+    /// Its format.
+    pub format: Format,
     /// The slice of the grid run here.
     pub shard: Shard,
     /// An existing `out`.
@@ -226,7 +241,82 @@ fn check<M: Motion>(spec: &Spec) -> Result<(), SceneError> {
 
 /// Run the sweep `spec` (already [`load`]ed) as `options` say.
 pub fn run(spec: &Spec, options: &Options) -> Result<Summary, SweepError> {
-    motion::with_motion(spec.motion, Run { spec, options })
+    match options.format {
+        Format::Csv => motion::with_motion(spec.motion, Run { spec, options }),
+        Format::Parquet => run_parquet(spec, options),
+    }
+}
+
+/// [`run`] into a Parquet table: the rows go to a hidden CSV beside `out` (the same
+/// ordered, flushed rows), converted once every point is done and removed. A stopped run
+/// writes nothing to `out`.
+fn run_parquet(spec: &Spec, options: &Options) -> Result<Summary, SweepError> {
+    let out = &options.out;
+    let bad = |m: &str| SweepError::BadInput(format!("{}: {m}", out.display()));
+    if options.existing == Existing::Resume {
+        return Err(bad(
+            "--resume needs --format csv: a Parquet table is written once the sweep ends, \
+             a CSV row by row",
+        ));
+    }
+    if options.shard != Shard::WHOLE {
+        return Err(bad(
+            "--shard writes CSV shards (for `sweep merge`, which takes --format parquet)",
+        ));
+    }
+    crate::record::check_writable(out).map_err(|e| bad(&format!("cannot write there: {e}")))?;
+    crate::record::check_not_input("--out", out, &spec.inputs()).map_err(SweepError::BadInput)?;
+    let target =
+        crate::record::resolve_target(out).map_err(|e| bad(&format!("cannot write there: {e}")))?;
+    if options.existing == Existing::Refuse
+        && target.exists()
+        && !crate::record::is_special_file(&target)
+    {
+        return Err(bad("exists; run with --force to replace it"));
+    }
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let work = match crate::record::is_special_file(&target) {
+        true => std::env::temp_dir(),
+        false => target.parent().map_or_else(PathBuf::new, Path::to_path_buf),
+    }
+    .join(format!(".{name}.rows-{}.csv", std::process::id()));
+    let remove_work = || {
+        let _ = std::fs::remove_file(&work);
+        let _ = std::fs::remove_file(table::meta_path(&work));
+    };
+    let summary = run(
+        spec,
+        &Options {
+            out: work.clone(),
+            format: Format::Csv,
+            existing: Existing::Replace,
+            ..options.clone()
+        },
+    )
+    .map_err(|e| {
+        remove_work();
+        match e {
+            SweepError::Stopped(m) => SweepError::Stopped(format!(
+                "{}: not written, the sweep stopped ({m}); a Parquet table is written once \
+                 every point is done: for a sweep to resume, write --format csv",
+                out.display()
+            )),
+            other => other,
+        }
+    })?;
+    let converted = (|| -> io::Result<()> {
+        let file = table::read(&work)?;
+        let meta = table::Meta::read(&work)
+            .map_err(io::Error::other)?
+            .ok_or_else(|| io::Error::other("the rows' sidecar is gone"))?;
+        parquet::write(out, &meta, file.rows.iter().map(|(_, l)| l.as_str()))
+    })();
+    remove_work();
+    converted.map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
+    Ok(summary)
 }
 
 /// [`run_motion`] for the spec's motion.
@@ -242,13 +332,18 @@ impl MotionFn for Run<'_> {
     }
 }
 
-/// The CSV header `spec` writes, for the spec's motion.
+/// The table's sidecar `spec` writes and its float axes ([`Spec::float_axes`]), for the
+/// spec's motion.
 struct Header<'a>(&'a Spec);
 
 impl MotionFn for Header<'_> {
-    type Output = Result<String, SceneError>;
+    type Output = Result<(table::Meta, Vec<bool>), SceneError>;
     fn call<M: Motion>(self) -> Self::Output {
-        Ok(table::header(self.0, &check_outcomes::<M>(self.0)?))
+        let floats = self.0.float_axes(M::load_text);
+        Ok((
+            table::meta(self.0, &check_outcomes::<M>(self.0)?, &floats),
+            floats,
+        ))
     }
 }
 
@@ -327,7 +422,8 @@ impl Ordered {
 fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, SweepError> {
     let started = std::time::Instant::now();
     let measures = check_outcomes::<M>(spec)?;
-    let header = table::header(spec, &measures);
+    let floats = spec.float_axes(M::load_text);
+    let meta = table::meta(spec, &measures, &floats);
     let range = options.shard.range(spec.points);
     // As `sweep slurm --tasks` is: a shard count beyond the points would give empty
     // shards, header-only files that look like finished work.
@@ -350,7 +446,13 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
         file,
         resumed,
         replacing,
-    } = open_output(&options.out, spec, &header, range.clone(), options.existing)?;
+    } = open_output(
+        &options.out,
+        spec,
+        (&meta, &floats),
+        range.clone(),
+        options.existing,
+    )?;
     let todo: Vec<usize> = range.clone().skip(resumed).collect();
     let bar = if options.progress {
         let bar = indicatif::ProgressBar::new(todo.len() as u64);
@@ -441,7 +543,13 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
                     if result.is_err() {
                         failed.fetch_add(1, Ordering::Relaxed);
                     }
-                    let line = table::row(point, &spec.values(point), &result, measures.len());
+                    let line = table::row(
+                        point,
+                        &spec.values(point),
+                        &floats,
+                        &result,
+                        measures.len(),
+                    );
                     let mut out = ordered.lock().unwrap_or_else(|p| p.into_inner());
                     out.push(k, line);
                     if out.error.is_some() {
@@ -509,13 +617,17 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
 struct Replacing {
     temporary: PathBuf,
     target: PathBuf,
+    /// The new table's sidecar and the table's path as given (the sidecar goes beside it).
+    meta: table::Meta,
+    out: PathBuf,
     _old: std::fs::File,
 }
 
 impl Replacing {
-    /// Put the new table (the temporary file, `new`) in place of the old.
+    /// Put the new table (the temporary file, `new`) and its sidecar in place of the old.
     fn commit(self, new: &std::fs::File) -> io::Result<()> {
         new.sync_all()?;
+        self.meta.write(&self.out)?;
         std::fs::rename(&self.temporary, &self.target)
     }
 
@@ -549,8 +661,10 @@ fn lock(file: &std::fs::File, out: &Path) -> Result<bool, SweepError> {
     }
 }
 
-/// Open the output for appending rows: a new file with `header`, or (resuming) the
-/// existing one after checking it is this sweep's, cut after its last complete row; or
+/// Open the output for appending rows: a new file with `meta`'s column row and its
+/// sidecar beside it ([`table::meta_path`]; none for a device or FIFO), or (resuming) the
+/// existing one after checking it and its sidecar are this sweep's, cut after its last
+/// complete row; or
 /// (replacing) a new table that takes the old one's place at its first row. The output
 /// is locked for the run: a second sweep writing it at the same time is refused. A file
 /// that holds no complete header (0 bytes, or a run killed while writing it) is treated
@@ -558,11 +672,12 @@ fn lock(file: &std::fs::File, out: &Path) -> Result<bool, SweepError> {
 fn open_output(
     out: &Path,
     spec: &Spec,
-    header: &str,
+    (meta, floats): (&table::Meta, &[bool]),
     range: std::ops::Range<usize>,
     existing: Existing,
 ) -> Result<OutputFile, SweepError> {
     use std::io::{Read, Seek};
+    let header = &meta.column_row();
     let bad = |m: String| SweepError::BadInput(format!("{}: {m}", out.display()));
     let busy = || {
         bad(
@@ -626,8 +741,9 @@ fn open_output(
         file.seek(io::SeekFrom::Start(0))?;
         file.write_all(header.as_bytes())
     };
-    if created || table::is_unstarted(&text) {
-        if let Err(e) = write_header(&mut file) {
+    if created || table::is_unstarted(&text, header) {
+        // The sidecar first: a table is never without its metadata.
+        if let Err(e) = meta.write(out).and_then(|()| write_header(&mut file)) {
             // Nothing of value was there: leave no header cut short behind.
             let _ = std::fs::remove_file(&target);
             return Err(SweepError::Stopped(format!("{}: {e}", out.display())));
@@ -644,9 +760,17 @@ fn open_output(
         )),
         Existing::Resume => {
             let found = table::parse_text(&text).map_err(|e| bad(format!("cannot resume: {e}")))?;
-            if found.header != header || found.points != spec.points {
+            let kept = table::Meta::read(out)
+                .map_err(|e| bad(format!("cannot resume: {e}")))?
+                .ok_or_else(|| {
+                    bad(format!(
+                        "cannot resume: its sidecar {} (the spec digest, the columns) is missing; remove the table or start again with --force",
+                        table::meta_path(out).display()
+                    ))
+                })?;
+            if found.header != *header || !kept.same_table(meta) {
                 return Err(bad(
-                    "was written by another spec (its header or spec digest differs); remove it or choose another --out".into(),
+                    "was written by another spec (its columns or its sidecar's spec digest differ); remove it or choose another --out".into(),
                 ));
             }
             let expected: Vec<usize> = range.clone().take(found.rows.len()).collect();
@@ -658,7 +782,7 @@ fn open_output(
                 )));
             }
             for (point, line) in &found.rows {
-                table::check_row(Some(spec), header, *point, line).map_err(|m| {
+                table::check_row(Some((spec, floats)), header, *point, line).map_err(|m| {
                     bad(format!(
                         "cannot resume: {m}; remove it or start again with --force"
                     ))
@@ -699,6 +823,8 @@ fn open_output(
                 replacing: Some(Replacing {
                     temporary,
                     target,
+                    meta: meta.clone(),
+                    out: out.to_path_buf(),
                     _old: file,
                 }),
             })
@@ -707,42 +833,60 @@ fn open_output(
 }
 
 /// Join shard outputs into `out`: every point of the grid exactly once, in grid order, the
-/// header (with its spec digest) checked equal across shards and every row's cells and
-/// status checked; with `spec` (`--spec`), the header must be the spec's and every row's
-/// axis values those of its point. The bytes are those of the single-machine run.
-/// Written atomically: on any error nothing is written.
-pub fn merge(out: &Path, shards: &[PathBuf], spec: Option<&Spec>) -> Result<usize, SweepError> {
+/// sidecars ([`table::Meta`], with the spec digest) and column rows checked equal across
+/// shards and every row's cells and status checked; with `spec` (`--spec`), the sidecar
+/// must be the spec's and every row's axis values those of its point. The bytes (table
+/// and sidecar) are those of the single-machine run. Written atomically: on any error
+/// nothing is written.
+///
+/// `format` [`Format::Parquet`] writes the table as Parquet instead ([`parquet::write`]).
+pub fn merge(
+    out: &Path,
+    shards: &[PathBuf],
+    spec: Option<&Spec>,
+    format: Format,
+) -> Result<usize, SweepError> {
     crate::record::check_writable(out)
         .map_err(|e| SweepError::BadInput(format!("{}: cannot write there: {e}", out.display())))?;
     let expected = match spec {
         Some(spec) => Some(motion::with_motion(spec.motion, Header(spec))?),
         None => None,
     };
-    let mut header: Option<(String, usize, &Path)> = None;
+    let mut header: Option<(String, table::Meta, &Path)> = None;
     let mut rows: BTreeMap<usize, String> = BTreeMap::new();
     let mut duplicates = Vec::new();
     for path in shards {
         crate::record::check_not_input("merge OUT", out, &[("the shard", path)])
             .map_err(SweepError::BadInput)?;
         let file = table::read(path).map_err(|e| SweepError::BadInput(e.to_string()))?;
-        if let (Some(expected), Some(spec)) = (&expected, spec)
-            && (file.header != *expected || file.points != spec.points)
+        let meta = table::Meta::read(path)
+            .map_err(SweepError::BadInput)?
+            .ok_or_else(|| {
+                SweepError::BadInput(format!(
+                    "{}: its sidecar {} (the spec digest, the columns) is missing",
+                    path.display(),
+                    table::meta_path(path).display()
+                ))
+            })?;
+        if let (Some((expected, _)), Some(spec)) = (&expected, spec)
+            && (file.header != expected.column_row() || !meta.same_table(expected))
         {
             return Err(SweepError::BadInput(format!(
-                "{}: was written by another spec than {} (its header or spec digest differs)",
+                "{}: was written by another spec than {} (its columns or its sidecar's spec digest differ)",
                 path.display(),
                 spec.path.display()
             )));
         }
+        let with_spec = spec.zip(expected.as_ref().map(|(_, f)| f.as_slice()));
         for (point, line) in &file.rows {
-            table::check_row(spec, &file.header, *point, line)
+            table::check_row(with_spec, &file.header, *point, line)
                 .map_err(|m| SweepError::BadInput(format!("{}: {m}", path.display())))?;
         }
         match &header {
-            None => header = Some((file.header.clone(), file.points, path)),
-            Some((h, _, first)) if *h != file.header => {
+            None => header = Some((file.header.clone(), meta, path)),
+            Some((h, m, first)) if *h != file.header || !m.same_table(&meta) => {
                 return Err(SweepError::BadInput(format!(
-                    "{} and {}: different headers (or spec digests); they come from different specs",
+                    "{} and {}: different columns or spec digests (their sidecars); they come from different specs",
                     first.display(),
                     path.display()
                 )));
@@ -755,9 +899,10 @@ pub fn merge(out: &Path, shards: &[PathBuf], spec: Option<&Spec>) -> Result<usiz
             }
         }
     }
-    let Some((header, points, _)) = header else {
+    let Some((header, meta, _)) = header else {
         return Err(SweepError::BadInput("no shard files given".into()));
     };
+    let points = meta.points;
     let list = |v: &[usize]| {
         let shown: Vec<String> = v.iter().take(10).map(|p| p.to_string()).collect();
         format!(
@@ -786,8 +931,14 @@ pub fn merge(out: &Path, shards: &[PathBuf], spec: Option<&Spec>) -> Result<usiz
             "point {extra} is outside the grid of {points}"
         )));
     }
+    if format == Format::Parquet {
+        parquet::write(out, &meta, rows.values().map(String::as_str))
+            .map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
+        return Ok(points);
+    }
     let mut file = crate::record::AtomicFile::create(out)
         .map_err(|e| SweepError::BadInput(format!("{}: cannot write there: {e}", out.display())))?;
+    let direct = file.is_direct();
     let written = (|| -> io::Result<()> {
         let w = file.writer();
         w.write_all(header.as_bytes())?;
@@ -796,6 +947,8 @@ pub fn merge(out: &Path, shards: &[PathBuf], spec: Option<&Spec>) -> Result<usiz
         }
         Ok(())
     })()
+    // The sidecar first (a device or FIFO gets none): a table is never without it.
+    .and_then(|()| if direct { Ok(()) } else { meta.write(out) })
     .and_then(|()| file.commit());
     written.map_err(|e| SweepError::Stopped(format!("{}: {e}", out.display())))?;
     Ok(points)

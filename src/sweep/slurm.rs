@@ -15,8 +15,10 @@ pub struct Job {
     pub binary: PathBuf,
     /// The spec (absolute).
     pub spec: PathBuf,
-    /// The merged CSV (absolute); shards and logs go beside it.
+    /// The merged table (absolute); shards and logs go beside it.
     pub out: PathBuf,
+    /// The merged table's format (the shards are CSV, to resume).
+    pub format: super::Format,
     /// Array tasks (shards).
     pub tasks: usize,
     /// CPUs per task; each task runs that many threads.
@@ -420,9 +422,13 @@ impl Job {
         );
         let shards: Vec<String> = self.shards().iter().map(|p| path(p)).collect();
         s.push_str(&format!(
-            "exec {} merge --spec {} {} \\\n  {}\n",
+            "exec {} merge --spec {}{} {} \\\n  {}\n",
             path(&self.binary),
             path(&self.spec),
+            match self.format {
+                super::Format::Csv => "",
+                super::Format::Parquet => " --format parquet",
+            },
             path(&self.out),
             shards.join(" \\\n  ")
         ));

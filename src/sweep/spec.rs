@@ -691,6 +691,30 @@ impl Spec {
         toml::to_string(&table).map_err(|e| e.to_string())
     }
 
+    /// Which axes are over a float scene key, for the table to write their values as
+    /// floats (`9.0`) whatever the spec's values look like: an axis with a float value is;
+    /// an axis of integers (`[8, 9]`, an integer range) is when the scene, with `load`
+    /// (the motion's loader), takes its first value as a float (an integer key such as a
+    /// strand count refuses `6.0`). Otherwise `whirl.omega = [8, 9]` gave an integer
+    /// column and `{ from = 8, to = 9, n = 3 }` a float one.
+    pub fn float_axes<T>(&self, load: impl Fn(&Path, &str) -> Result<T, SceneError>) -> Vec<bool> {
+        self.axes
+            .iter()
+            .map(|axis| {
+                let number = |v: &Value| matches!(v, Value::Integer(_) | Value::Float(_));
+                if !axis.values.iter().all(number) {
+                    return false;
+                }
+                match axis.values.first() {
+                    Some(Value::Integer(i)) if axis.values.iter().all(Value::is_integer) => self
+                        .single_value_text(axis, &Value::Float(*i as f64))
+                        .is_ok_and(|text| load(&self.path, &text).is_ok()),
+                    _ => true,
+                }
+            })
+            .collect()
+    }
+
     /// The scene text with only `axis`'s value `value` set on the base.
     fn single_value_text(&self, axis: &Axis, value: &Value) -> Result<String, String> {
         let mut table = self.base.clone();

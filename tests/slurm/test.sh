@@ -159,6 +159,9 @@ if ! cmp "$TMP/single.csv" "$TMP/merged.csv"; then
   diff "$TMP/single.csv" "$TMP/merged.csv" | head -n 20 || true
   fail "the merged CSV differs from the single-machine CSV"
 fi
+# Its sidecar (spec, digest, units: the metadata readers get instead of comment lines) too.
+cmp "$TMP/single.csv.meta.json" "$TMP/merged.csv.meta.json" \
+  || fail "the merged table's sidecar differs from the single-machine one's"
 
 # (g) the times
 echo "single machine: $(secs "$t0" "$t1") s; Slurm ($TASKS array tasks + merge, submit to merge done): $(secs "$t2" "$t3") s"
