@@ -413,7 +413,11 @@ fn merge_refuses_foreign_shards_and_edited_rows() {
     let edited = shard.replacen(&row, &row.replacen(&format!(",{omega},"), ",9,", 1), 1);
     std::fs::write(d.join("e1.csv"), &edited).unwrap();
     for copy in ["e1", "g1"] {
-        std::fs::copy(d.join("a1.csv.meta.json"), d.join(format!("{copy}.csv.meta.json"))).unwrap();
+        std::fs::copy(
+            d.join("a1.csv.meta.json"),
+            d.join(format!("{copy}.csv.meta.json")),
+        )
+        .unwrap();
     }
     let o = run_in(
         d,

@@ -569,7 +569,14 @@ fn tables_have_a_column_row_first_a_sidecar_and_grid_independent_types() {
         let names: Vec<&str> = meta.columns.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(
             names,
-            ["point", "whirl.omega", "status", "z_max_m", "contacts", "reason"]
+            [
+                "point",
+                "whirl.omega",
+                "status",
+                "z_max_m",
+                "contacts",
+                "reason"
+            ]
         );
         assert_eq!(meta.columns[1].dtype.as_deref(), Some("float64"), "{name}");
         assert_eq!(meta.columns[3].unit, "m");
@@ -597,7 +604,11 @@ fn an_integer_scene_key_stays_an_integer_column() {
     let out = dir.path().join("n.csv");
     run_to(&spec, &out, &[]);
     let text = std::fs::read_to_string(&out).unwrap();
-    let cells: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    let cells: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
     assert_eq!(cells, ["3", "4"]);
     let meta = webdyn::sweep::table::Meta::read(&out).unwrap().unwrap();
     assert_eq!(meta.columns[1].dtype.as_deref(), Some("int64"));
@@ -647,7 +658,11 @@ fn parquet_tables_from_a_run_and_from_merged_shards_are_equal() {
         names.sort();
         names
     };
-    assert_eq!(listed(dir.path()), ["single.parquet"], "no working file left");
+    assert_eq!(
+        listed(dir.path()),
+        ["single.parquet"],
+        "no working file left"
+    );
     // Refused without --force; replaced with it.
     let o = sweep(&[
         small().to_str().unwrap(),

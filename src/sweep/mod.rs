@@ -543,13 +543,8 @@ fn run_motion<M: Motion>(spec: &Spec, options: &Options) -> Result<Summary, Swee
                     if result.is_err() {
                         failed.fetch_add(1, Ordering::Relaxed);
                     }
-                    let line = table::row(
-                        point,
-                        &spec.values(point),
-                        &floats,
-                        &result,
-                        measures.len(),
-                    );
+                    let line =
+                        table::row(point, &spec.values(point), &floats, &result, measures.len());
                     let mut out = ordered.lock().unwrap_or_else(|p| p.into_inner());
                     out.push(k, line);
                     if out.error.is_some() {

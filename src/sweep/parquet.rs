@@ -1,7 +1,7 @@
 //! A sweep table as Parquet (`--format parquet`): the CSV's columns, each typed once for
-//! the whole table, and the sidecar ([`Meta`]) as the file's key-value metadata (key
-//! [`METADATA_KEY`], the sidecar's JSON text), so one file carries the table and what it
-//! means. Written from a finished table's rows (a run's or a merge's): Parquet is not a
+//! the whole table, and the sidecar ([`Meta`]) as the file's key-value metadata and the
+//! Arrow schema's metadata (key [`METADATA_KEY`], the sidecar's JSON text), so one file
+//! carries the table and what it means. Written from a finished table's rows (a run's or a merge's): Parquet is not a
 //! format rows can be appended to one by one, so `--resume` and `--shard` stay CSV.
 //!
 //! Types: the sidecar's where it fixes them (`point`, axes, `status`, `reason`); a
@@ -111,11 +111,7 @@ impl Kind {
 /// Write the table of `meta` with `rows` (CSV lines in grid order, as the table writes
 /// them) to `out` as Parquet, atomically (a temporary file renamed into place; nothing
 /// is left on an error).
-pub fn write<'a>(
-    out: &Path,
-    meta: &Meta,
-    rows: impl Iterator<Item = &'a str>,
-) -> io::Result<()> {
+pub fn write<'a>(out: &Path, meta: &Meta, rows: impl Iterator<Item = &'a str>) -> io::Result<()> {
     let rows: Vec<Vec<String>> = rows.map(cells).collect();
     let width = meta.columns.len();
     if let Some((i, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != width) {
@@ -135,7 +131,12 @@ pub fn write<'a>(
         fields.push(Field::new(&column.name, kind.data_type(), true));
         arrays.push(kind.array(&column.name, &cells)?);
     }
-    let schema = Arc::new(Schema::new(fields));
+    // In the Arrow schema too: Arrow readers (pyarrow's `schema.metadata`) restore the
+    // schema from the file's `ARROW:schema` entry, not from its other key-value entries.
+    let schema = Arc::new(Schema::new_with_metadata(
+        fields,
+        [(METADATA_KEY.to_string(), meta.text())].into(),
+    ));
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(io::Error::other)?;
     let properties = parquet::file::properties::WriterProperties::builder()
         .set_compression(parquet::basic::Compression::ZSTD(
@@ -147,9 +148,8 @@ pub fn write<'a>(
         )]))
         .build();
     let mut file = crate::record::AtomicFile::create(out)?;
-    let mut writer =
-        parquet::arrow::ArrowWriter::try_new(file.writer(), schema, Some(properties))
-            .map_err(io::Error::other)?;
+    let mut writer = parquet::arrow::ArrowWriter::try_new(file.writer(), schema, Some(properties))
+        .map_err(io::Error::other)?;
     writer.write(&batch).map_err(io::Error::other)?;
     writer.close().map_err(io::Error::other)?;
     file.commit()
@@ -161,7 +161,10 @@ mod tests {
 
     #[test]
     fn measure_types_come_from_their_cells() {
-        assert_eq!(Kind::of_cells(["true", "", "false"].into_iter()), Kind::Bool);
+        assert_eq!(
+            Kind::of_cells(["true", "", "false"].into_iter()),
+            Kind::Bool
+        );
         assert_eq!(Kind::of_cells(["3", "", "12"].into_iter()), Kind::Int);
         assert_eq!(Kind::of_cells(["3.0", "1e-7"].into_iter()), Kind::Float);
         assert_eq!(Kind::of_cells(["box", "loop"].into_iter()), Kind::Text);
