@@ -37,6 +37,7 @@ fn benches(c: &mut Criterion) {
                     black_box(&spec),
                     &Options {
                         out: out.clone(),
+                        format: sweep::Format::Csv,
                         shard: Shard::WHOLE,
                         existing: Existing::Replace,
                         threads: Some(threads),
@@ -62,6 +63,7 @@ fn benches(c: &mut Criterion) {
     group.bench_function("machinery-only", |b| {
         // Everything the sweep adds around the run: text, parse, validation, measures.
         let runs = motion::run(&scene, SolverChoice::Ode);
+        let floats = spec.float_axes(WhirlScene::load_text);
         b.iter(|| {
             let text = spec.scene_text(black_box(16)).unwrap();
             let s = WhirlScene::load_text(&spec.path, &text).unwrap();
@@ -69,7 +71,7 @@ fn benches(c: &mut Criterion) {
                 .iter()
                 .map(|m| measure::measure(&s, m, &runs))
                 .collect();
-            webdyn::sweep::table::row(16, &spec.values(16), &Ok(m), measures.len())
+            webdyn::sweep::table::row(16, &spec.values(16), &floats, &Ok(m), measures.len())
         })
     });
     group.finish();

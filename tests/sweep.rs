@@ -698,7 +698,11 @@ fn parquet_tables_from_a_run_and_from_merged_shards_are_equal() {
         args.extend(extra.iter().map(|s| s.to_string()));
         let o = sweep(&args.iter().map(String::as_str).collect::<Vec<_>>());
         assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", text(&o));
-        assert!(text(&o).contains("csv"), "{extra:?}: {}", text(&o));
+        assert!(
+            text(&o).to_lowercase().contains("csv"),
+            "{extra:?}: {}",
+            text(&o)
+        );
         assert!(!out.exists());
     }
 }
