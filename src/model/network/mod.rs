@@ -18,6 +18,8 @@
 //!   the bead modes converge to (docs/network-exact.md).
 //! - [`dynamics`]: the reference integrator (velocity Verlet inside the fastest mode's
 //!   stability bound), the spider's starts and a node's impulse.
+//! - [`step_bound`]: the explicit step an implicit treatment of the axial stiffness would
+//!   leave (the transverse waves' bound).
 //! - [`modes`]: natural frequencies and shapes (dense, or shift-invert Lanczos on a sparse
 //!   Cholesky), with each mode's in-plane share of kinetic energy.
 //!
@@ -35,6 +37,7 @@ pub mod silk;
 pub mod sparse;
 pub mod spider;
 pub mod statics;
+pub mod step_bound;
 pub mod web;
 
 pub use beads::{BeadModel, Configuration, Discretization, Pose};
