@@ -20,6 +20,8 @@
 //!   stability bound), the spider's starts and a node's impulse.
 //! - [`loads`]: force histories at nodes (a prey struggling), piecewise linear in time.
 //! - [`breaking`]: threads breaking during a run (the segment past its breaking strain).
+//! - [`step_bound`]: the explicit step an implicit treatment of the axial stiffness would
+//!   leave (the transverse waves' bound).
 //! - [`modes`]: natural frequencies and shapes (dense, or shift-invert Lanczos on a sparse
 //!   Cholesky), with each mode's in-plane share of kinetic energy.
 //!
@@ -39,6 +41,7 @@ pub mod silk;
 pub mod sparse;
 pub mod spider;
 pub mod statics;
+pub mod step_bound;
 pub mod web;
 
 pub use beads::{BeadModel, Configuration, Discretization, Pose};
