@@ -1,6 +1,7 @@
 //! The `network` motion's part of the edge: the scene type and its `[network]` table
-//! ([`scene`]), and the two CSV files of a traced or user-made web ([`web_files`]).
+//! ([`scene`]), the paper's radial webs as scenes ([`radial_webs`]), and the two CSV files of a traced or user-made web ([`web_files`]).
 
+pub mod radial_webs;
 pub mod scene;
 pub mod web_files;
 

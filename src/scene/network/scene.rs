@@ -8,13 +8,13 @@ use super::super::check::{Checker, Overrides};
 use super::super::file::{read, scene_name};
 use super::super::run::{RunSettings, run_settings};
 use super::super::{Motion, SceneError};
+use super::radial_webs::{RADIAL_LEG_LENGTH, RadialKind, max_leg_length, radial_scene_web};
 use super::web_files::read_web;
 use crate::model::network::dynamics::{self, Postures, State};
 use crate::model::network::{
-    BeadModel, Discretization, Hub, OrbWeb, Spider, StaticsOptions, Web, equilibrium, radial,
+    BeadModel, Discretization, Hub, OrbWeb, Spider, StaticsOptions, Web, equilibrium,
 };
 use crate::model::paper;
-use crate::model::vibrate::StrandWeb;
 use crate::model::web3d::Web3dStrategy;
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -35,6 +35,11 @@ pub enum NetworkWeb {
     /// Eq. (35)'s three strings with eq. (36)'s values (`vibrate`'s web), massless: the
     /// paper's radial web as a network.
     ThreeStrings,
+    /// §2.2's strand (the `shake` motion's web, eqs. 25–27), massless.
+    Strand,
+    /// N regular strands (`strands = N`) with eq. (36)'s values (`vibrate`'s and `web3d`'s
+    /// regular N-gon), massless.
+    Strands,
 }
 
 impl NetworkWeb {
@@ -44,6 +49,18 @@ impl NetworkWeb {
             NetworkWeb::Orb => "orb",
             NetworkWeb::Files => "files",
             NetworkWeb::ThreeStrings => "three_strings",
+            NetworkWeb::Strand => "strand",
+            NetworkWeb::Strands => "strands",
+        }
+    }
+
+    /// The paper's radial web this is, if it is one (`strands`: the scene's N).
+    fn radial(self, strands: usize) -> Option<RadialKind> {
+        match self {
+            NetworkWeb::ThreeStrings => Some(RadialKind::Regular(paper::THREE_STRINGS)),
+            NetworkWeb::Strand => Some(RadialKind::Strand),
+            NetworkWeb::Strands => Some(RadialKind::Regular(strands)),
+            NetworkWeb::Orb | NetworkWeb::Files => None,
         }
     }
 }
@@ -89,6 +106,7 @@ pub(in crate::scene) struct RawNetwork {
     threads: Option<String>,
     radials: Option<i64>,
     rings: Option<i64>,
+    strands: Option<i64>,
     segments: Option<i64>,
     gravity: Option<Vec<f64>>,
     spider_mass: Option<f64>,
@@ -110,8 +128,8 @@ pub(in crate::scene) struct RawNetwork {
 pub enum SpiderKind {
     /// A point mass at a node.
     Point,
-    /// A rigid body whose legs grip the orb web's hub ring (translating, its posture switched
-    /// by the strategy).
+    /// A rigid body whose legs grip the orb web's hub ring, or a radial web's strands
+    /// (translating, its posture switched by the strategy).
     Legs,
 }
 
@@ -175,10 +193,10 @@ pub fn load_network_from(
     let legs = match spider_kind {
         SpiderKind::Point => None,
         SpiderKind::Legs => {
-            if web_kind != NetworkWeb::Orb {
+            if web_kind == NetworkWeb::Files {
                 return Err(c.error(
                     "network.spider",
-                    "\"legs\" grips a generated orb web's hub ring: it needs web = \"orb\"".into(),
+                    "\"legs\" grips a generated orb web's hub ring or a radial web's strands: it needs web = \"orb\", \"strand\", \"three_strings\" or \"strands\"".into(),
                 ));
             }
             let angle = |key: &str, v: Option<f64>, default: f64| {
@@ -213,6 +231,11 @@ pub fn load_network_from(
             })
         }
     };
+    let strands = match web_kind {
+        NetworkWeb::Strands => count(&c, "network.strands", w.strands, 6, 2, 10_000)?,
+        _ => paper::THREE_STRINGS,
+    };
+    let mut radial_spider = None;
     let (web, hub, default_gravity, generated) = match web_kind {
         NetworkWeb::Orb => {
             let radials = count(&c, "network.radials", w.radials, 8, 3, 10_000)?;
@@ -259,9 +282,27 @@ pub fn load_network_from(
                 Some(generated),
             )
         }
-        NetworkWeb::ThreeStrings => {
-            let radial = radial::strands(&StrandWeb::paper(), None)
+        NetworkWeb::ThreeStrings | NetworkWeb::Strand | NetworkWeb::Strands => {
+            let kind = web_kind.radial(strands).expect("a radial web");
+            let legs = match &legs {
+                None => None,
+                Some(p) => {
+                    let most = max_leg_length(kind);
+                    let h = c.number(
+                        "network.leg_length",
+                        w.leg_length,
+                        RADIAL_LEG_LENGTH.min(0.5 * most),
+                        &format!("(0, {most}) m: every strand taut at the centre"),
+                        |h| h > 0.0 && h < most,
+                    )?;
+                    Some((h, p))
+                }
+            };
+            let mass = c.positive("network.spider_mass", w.spider_mass, paper::SPIDER_MASS)?;
+            let radial = radial_scene_web(kind, mass, legs)
                 .map_err(|e| c.error("network.web", e.to_string()))?;
+            radial_spider = legs.map(|_| radial.spider.clone());
+            // The paper's radial models have no gravity (§2.2, §2.3).
             (
                 radial.generated.web,
                 Some(radial.generated.hub[0]),
@@ -337,8 +378,9 @@ pub fn load_network_from(
         &default_gravity,
         "gx, gy, gz in m/s²",
     )?;
-    let spider = match (&legs, &generated) {
-        (Some(p), Some(g)) => Spider::Rigid(
+    let spider = match (&legs, &generated, radial_spider) {
+        (Some(_), None, Some(body)) => body,
+        (Some(p), Some(g), _) => Spider::Rigid(
             OrbWeb::rigid_spider(g, p.phi_minus, spider_mass, None)
                 .map_err(|e| c.error("network.spider", e.to_string()))?,
         ),
@@ -358,7 +400,7 @@ pub fn load_network_from(
     let loaded = equilibrium(&model, &model.reference(), &StaticsOptions::default())
         .map_err(|e| c.error("network.gravity", format!("statics: {e}")))?;
     let default_initial = match web_kind {
-        NetworkWeb::ThreeStrings => [
+        NetworkWeb::ThreeStrings | NetworkWeb::Strands => [
             paper::FIGURE_5A_INITIAL[0],
             paper::FIGURE_5A_INITIAL[2],
             0.0,
@@ -366,6 +408,8 @@ pub fn load_network_from(
             0.0,
             0.0,
         ],
+        // Figure 2's start: 1 mm from the vertical (the shake's x is the network's z).
+        NetworkWeb::Strand => [0.0, 0.0, paper::FIGURE_2_X0, 0.0, 0.0, 0.0],
         _ => [0.0, 0.0, 1e-3, 0.0, 0.0, 0.0],
     };
     let ic = c.list(
@@ -424,7 +468,13 @@ pub fn load_network_from(
             },
         )
         .map_err(|e| c.error("network.spider", format!("modes for the switch dwell: {e}")))?;
-        let default = 0.25 / first.modes[0].frequency;
+        // On a radial web's massless strands the body's normal velocity is its swing alone
+        // (no thread modes): the spider switches at every turning point, as the paper's.
+        let default = if web_kind.radial(strands).is_some() {
+            0.0
+        } else {
+            0.25 / first.modes[0].frequency
+        };
         p.dwell = c.number("network.dwell_s", w.dwell_s, default, "[0, ∞) s", |v| {
             v >= 0.0
         })?;
@@ -438,7 +488,8 @@ pub fn load_network_from(
     // (5.5 Hz), so its frequency is measured between two maxima; 0.5 s for the three strings
     // (about four of its in-plane periods, as Figure 5a).
     let default_t_end = match web_kind {
-        NetworkWeb::ThreeStrings => 0.5,
+        // Figure 2's 0.5 s (four shake periods) and Figure 5's for the N-gon.
+        NetworkWeb::ThreeStrings | NetworkWeb::Strand | NetworkWeb::Strands => 0.5,
         _ => 0.4,
     };
     let run = run_settings(&c, raw.run.clone(), default_t_end)?;
@@ -454,6 +505,8 @@ pub fn load_network_from(
         ),
         NetworkWeb::Files => "files".to_string(),
         NetworkWeb::ThreeStrings => "three-strings".to_string(),
+        NetworkWeb::Strand => "strand".to_string(),
+        NetworkWeb::Strands => format!("strands-{strands}"),
     };
     Ok(NetworkScene {
         name: scene_name(&raw, file, &default_name),
