@@ -206,6 +206,8 @@ pub(super) struct Conclusions {
     pub(super) damping: String,
     /// The web3d section's markdown (src/report/web3d.rs).
     pub(super) web3d: String,
+    /// The whole web's section's markdown (src/report/network.rs).
+    pub(super) network: String,
     /// Each sweep's grid in words, from its spec: orbits, stabilimentum, whirl, damping.
     pub(super) grids: [String; 4],
 }
@@ -533,6 +535,7 @@ pub(super) fn sweep_figures(
         whirl: whirl_text,
         damping: damping_text,
         web3d: String::new(),
+        network: String::new(),
         grids: Default::default(),
     })
 }

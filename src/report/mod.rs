@@ -4,11 +4,13 @@
 //! This file generates the report (into a staging folder swapped in at the end); the
 //! figures are `figures.rs`, the claims table [`claims`], the sweeps [`sweeps`] with their
 //! figures and conclusions in `conclusions.rs`, the web in three dimensions [`web3d`], the
+//! whole web as a network of threads [`network`], the
 //! README.md `readme.rs`, the PNGs [`plot`].
 
 pub mod claims;
 mod conclusions;
 mod figures;
+pub mod network;
 pub mod plot;
 mod readme;
 pub mod sweeps;
@@ -264,7 +266,8 @@ pub fn check_replaceable(dir: &Path) -> Result<(), String> {
 }
 
 /// The first entry of `dir` that a report does not write (see [`check_replaceable`]);
-/// `top` is the report folder itself, where `sweeps/`, `web3d/` and README.md belong.
+/// `top` is the report folder itself, where `sweeps/`, `web3d/`, `network/` and README.md
+/// belong.
 fn foreign_file(dir: &Path, top: bool) -> Option<PathBuf> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Some(dir.to_path_buf());
@@ -278,7 +281,7 @@ fn foreign_file(dir: &Path, top: bool) -> Option<PathBuf> {
         let is_dir = kind.is_some_and(|k| k.is_dir());
         let is_file = kind.is_some_and(|k| k.is_file());
         let ours = if is_dir {
-            top && (name == "sweeps" || name == "web3d")
+            top && (name == "sweeps" || name == "web3d" || name == "network")
         } else {
             is_file
                 && (name.ends_with(".png")
@@ -361,6 +364,15 @@ fn build(options: &ReportOptions, dir: &Path, started: Instant) -> Result<Report
     conclusions.web3d = web3d::run(&web3d_dir, options.quick)
         .map_err(|e| format!("{}: {e}", web3d_dir.display()))?;
     if let Ok(entries) = std::fs::read_dir(&web3d_dir) {
+        let mut written: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
+        written.sort();
+        files.extend(written);
+    }
+    // The whole web: the reduced models against a network of silk threads (issue 19).
+    let network_dir = dir.join("network");
+    conclusions.network = network::run(&network_dir, options.quick)
+        .map_err(|e| format!("{}: {e}", network_dir.display()))?;
+    if let Ok(entries) = std::fs::read_dir(&network_dir) {
         let mut written: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
         written.sort();
         files.extend(written);

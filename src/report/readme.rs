@@ -119,5 +119,6 @@ pub(super) fn readme(
         c.grids[3], c.damping
     );
     let _ = writeln!(s, "{}", c.web3d);
+    let _ = writeln!(s, "{}", c.network);
     s
 }

@@ -18,6 +18,8 @@
 //!   the bead modes converge to (docs/network-exact.md).
 //! - [`dynamics`]: the reference integrator (velocity Verlet inside the fastest mode's
 //!   stability bound), the spider's starts and a node's impulse.
+//! - [`signals`]: a run's energy split between spider and threads, a thread's transverse
+//!   and axial wave speeds, a disturbance's arrival at a node (issue 19's (b) and (c)).
 //! - [`modes`]: natural frequencies and shapes (dense, or shift-invert Lanczos on a sparse
 //!   Cholesky), with each mode's in-plane share of kinetic energy.
 //!
@@ -31,6 +33,7 @@ pub mod modes;
 pub mod orb;
 pub mod prestress;
 pub mod radial;
+pub mod signals;
 pub mod silk;
 pub mod sparse;
 pub mod spider;
