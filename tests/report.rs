@@ -58,6 +58,7 @@ fn quick_report_is_complete_and_reproducible() {
         "### A stabilimentum",
         "### Whirling faster",
         "### Shaking against dissipation",
+        "### The whole web",
     ] {
         assert!(x.contains(heading), "README lacks {heading}");
     }

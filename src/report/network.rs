@@ -139,7 +139,12 @@ fn lowest_modes(
     .map_err(|e| e.to_string())?;
     let loaded = equilibrium(&model, &model.reference(), &StaticsOptions::default())
         .map_err(|e| e.to_string())?;
-    let count = model.dofs.count.min(8);
+    // Massless threads leave only the spider's three coordinates with inertia: three modes.
+    // With massive threads 20: the block Krylov's basis grows with the count asked (12k +
+    // 120 vectors), and on the 16 × 19 orb web 4 or 8 modes do not converge within theirs
+    // while 20 do (docs/network.md, "Scale").
+    let massive = web.threads.iter().any(|t| t.mass > 0.0);
+    let count = model.dofs.count.min(if massive { 20 } else { 3 });
     let found = modes(
         &model,
         &loaded.config,
@@ -265,6 +270,8 @@ pub struct PumpEnergy {
     pub z: Vec<f64>,
     /// Posture switches.
     pub switches: usize,
+    /// The web's threads' whole mass, kg.
+    pub thread_mass: f64,
 }
 
 /// The small orb web (6 radials, 2 rings, 1 segment a thread, gravity in its plane) with the
@@ -295,6 +302,7 @@ pub fn pump_energy(seconds: f64) -> Result<PumpEnergy, String> {
             .collect(),
         z: samples.iter().map(|s| s.position[2]).collect(),
         switches: run.switches().len(),
+        thread_mass: scene.web.threads.iter().map(|t| t.mass).sum(),
     })
 }
 

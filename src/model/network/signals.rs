@@ -129,7 +129,7 @@ pub fn wave_speeds(
 ) -> Option<WaveSpeeds> {
     let t = web.threads.get(thread)?;
     let range = model.thread_segments.get(thread)?.clone();
-    if !(t.mass > 0.0) || range.is_empty() {
+    if t.mass.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || range.is_empty() {
         return None;
     }
     let length: f64 = range
@@ -149,7 +149,7 @@ pub fn wave_speeds(
 /// tension's change). `None` if the values never move.
 pub fn arrival_time(times: &[f64], values: &[f64], fraction: f64) -> Option<f64> {
     let largest = values.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    if !(largest > 0.0) {
+    if largest.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     times

@@ -8,7 +8,9 @@ use std::fmt::Write;
 /// A relative difference: in per cent when it is at least 0.1 %, else as a power of ten
 /// (the thread mass's effect is 10⁻⁵).
 fn pct(x: f64) -> String {
-    if x.abs() >= 1e-3 {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1e-3 {
         format!("{:+.1} %", 100.0 * x)
     } else {
         format!("{x:+.1e}")
@@ -116,14 +118,27 @@ pub(super) fn markdown(
             ]
         })
         .fold(0.0f64, |m, x| if x.abs() > m.abs() { x } else { m });
+    // The largest relative change the silk's mass makes on the radial webs' modes.
+    let radial_mass_effect = table
+        .chunks(2)
+        .take(2)
+        .flat_map(|p| {
+            [
+                p[1].out_of_plane / p[0].out_of_plane - 1.0,
+                p[1].in_plane / p[0].in_plane - 1.0,
+            ]
+        })
+        .fold(0.0f64, |m, x| if x.abs() > m.abs() { x } else { m });
     if let (Some(a), Some(b)) = (massless_orb, massive_orb) {
         let _ = writeln!(
             s,
-            "\nWhat the data support: the massless radial webs reproduce the reduced frequencies (their rows: differences at round-off), and the paper's silk's own mass shifts them by 10⁻⁵ relative or less. On the orb web of realistic silk the spider's out-of-plane mode is {:.4} Hz with massless threads and {:.4} Hz with their mass ({}), {} from web3d's; in the plane {:.4} Hz, {} from eq. (16). So on these webs the distance from the reduced predictions is the geometry's — more radials, shorter, at the orb web's tensions, with the spiral and the frame (the massless orb rows) — not the thread mass's; and the spiral's silk (flagelliform or the paper's, at the same 5 µN) changes the spider's modes by {} or less. The glue droplets' mass is not in the realistic silk (docs/network.md). These are these webs' numbers; other radii and prestresses give others.\n",
+            "\nWhat the data support: the massless radial webs reproduce the reduced frequencies (their rows: differences at round-off), and the paper's silk's own mass shifts them by {} or less. On the orb web of realistic silk the spider's out-of-plane mode is {:.4} Hz with massless threads and {:.4} Hz with their mass ({}), {} from web3d's and {} from eq. (24)'s shake; in the plane {:.4} Hz, {} from eq. (16). So on these webs the distance from the reduced predictions is the geometry's — more radials, shorter, at the orb web's tensions, with the spiral and the frame (the massless orb rows) — not the thread mass's; and the spiral's silk (flagelliform or the paper's, at the same 5 µN) changes the spider's modes by {} or less. The glue droplets' mass is not in the realistic silk (docs/network.md). These are these webs' numbers; other radii and prestresses give others.\n",
+            pct(radial_mass_effect),
             a.out_of_plane,
             b.out_of_plane,
             pct(b.out_of_plane / a.out_of_plane - 1.0),
             pct(b.out_of_plane / r.web3d_out - 1.0),
+            pct(b.out_of_plane / r.eq24 - 1.0),
             b.in_plane,
             pct(b.in_plane / r.eq16 - 1.0),
             pct(spiral_effect)
@@ -146,10 +161,12 @@ pub(super) fn markdown(
     );
     let _ = writeln!(
         s,
-        "What the data support: §3.1's pumping builds amplitude on this full web (× {:.0} in energy), but the spider's kinetic energy is only {:.1} % of what the switches put in; the threads' kinetic energy, {:.1} %, is the threads' own vibration (their mass is ~10⁻⁴ of the spider's, so only fast motion carries that much), and the elastic term holds both the swing's potential energy and that vibration's. If the swing shares its energy evenly between kinetic and potential over a cycle (a linear swing does), the swing holds ≈ {:.0} % and the threads' vibration the rest: each instantaneous posture switch (eq. 14: massless legs) jerks the gripped nodes by h(sin φ₊ − sin φ₋) and rings the threads, and without damping in the silk that energy stays there. One web, one posture pair, one undamped run: not a law for orb webs; Kelvin–Voigt damping (`Silk::damping`) would take the ringing out, and is not measured here.\n",
+        "What the data support: §3.1's pumping builds amplitude on this full web (× {:.0} in energy), but the spider's kinetic energy is only {:.1} % of what the switches put in; the threads' kinetic energy, {:.1} %, is the threads' own vibration (their mass, {:.2e} kg, is {:.1e} of the spider's, so only fast motion carries that much), and the elastic term holds both the swing's potential energy and that vibration's. If the swing shares its energy evenly between kinetic and potential over a cycle (a linear swing does), the swing holds ≈ {:.0} % and the threads' vibration the rest: each instantaneous posture switch (eq. 14: massless legs) jerks the gripped nodes by h(sin φ₊ − sin φ₋) and rings the threads, and without damping in the silk that energy stays there. One web, one posture pair, one undamped run: not a law for orb webs; Kelvin–Voigt damping (`Silk::damping`) would take the ringing out, and is not measured here.\n",
         e1 / e0,
         100.0 * sh[0],
         100.0 * sh[1],
+        pump.thread_mass,
+        pump.thread_mass / crate::model::paper::SPIDER_MASS,
         200.0 * sh[0]
     );
     // (c)
@@ -212,6 +229,18 @@ pub(super) fn markdown(
                 (o.arrival_10 - h.arrival_10) * 1e3
             );
         }
+    }
+    if let (Some(h), Some(l)) = (
+        find("point mass at the hub", "transverse"),
+        find("on legs at the hub", "transverse"),
+    ) {
+        let _ = write!(
+            support,
+            " on legs gripping the hub ring the spider feels the transverse impulse {:+.3} ms from the hub spider, with {:.2} × its displacement (the legs end {:.3} m nearer the struck node);",
+            (l.arrival_10 - h.arrival_10) * 1e3,
+            l.peak / h.peak,
+            h.path - l.path
+        );
     }
     support.push_str(" one web, one struck node and a linear impulse; the arrival at a threshold depends on the threshold (the bead chain spreads the front), so the times are a bracket, not a measurement of a sharp front.\n");
     let _ = writeln!(s, "{support}");
