@@ -272,6 +272,8 @@ pub struct PumpEnergy {
     pub switches: usize,
     /// The web's threads' whole mass, kg.
     pub thread_mass: f64,
+    /// Time of the first posture switch, s (infinite if none).
+    pub first_switch: f64,
 }
 
 /// The small orb web (6 radials, 2 rings, 1 segment a thread, gravity in its plane) with the
@@ -303,6 +305,7 @@ pub fn pump_energy(seconds: f64) -> Result<PumpEnergy, String> {
         z: samples.iter().map(|s| s.position[2]).collect(),
         switches: run.switches().len(),
         thread_mass: scene.web.threads.iter().map(|t| t.mass).sum(),
+        first_switch: run.switches().first().map_or(f64::INFINITY, |s| s.t),
     })
 }
 

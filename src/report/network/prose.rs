@@ -148,12 +148,34 @@ pub(super) fn markdown(
     let n = pump.split.len();
     let (e0, e1) = (pump.split[0].total(), pump.split[n - 1].total());
     let t_end = pump.t[n - 1];
+    // The energy a sample after the first switch, and the swing (half the normal
+    // excursion's peak to peak) in the first and the last third of the run.
+    let after_first = pump
+        .t
+        .iter()
+        .position(|t| *t > pump.first_switch)
+        .map_or(e1, |i| pump.split[i].total());
+    let swing = |from: f64, to: f64| {
+        let (lo, hi) = pump
+            .t
+            .iter()
+            .zip(&pump.z)
+            .filter(|(t, _)| **t >= from && **t <= to)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, z)| {
+                (lo.min(*z), hi.max(*z))
+            });
+        0.5 * (hi - lo)
+    };
+    let (swing0, swing1) = (swing(0.0, t_end / 3.0), swing(2.0 * t_end / 3.0, t_end));
     let sh = shares(pump, 2.0 * t_end / 3.0);
     let _ = writeln!(
         s,
-        "**(b) Pumping on a full orb web.** The small orb web (6 radials, 2 rings, one segment a thread, gravity in the plane), the spider on legs (h = 10 mm, φ₋ = 0, φ₊ = 30°) gripping the hub ring, pumping from 1 mm out of the plane for {t_end} s: {} posture switches; the energy above the loaded equilibrium goes from {e0:.3e} J to {e1:.3e} J (× {:.0}). Averaged over the last third of the run it is {:.1} % the spider's kinetic energy, {:.1} % the threads' kinetic energy, {:.1} % their elastic energy and {:.1} % gravity's. Raw: [{prefix}network-pump-energy.csv]({prefix}network-pump-energy.csv).\n\n![pump energy]({prefix}network-pump-energy.png)\n",
+        "**(b) Pumping on a full orb web.** The small orb web (6 radials, 2 rings, one segment a thread, gravity in the plane), the spider on legs (h = 10 mm, φ₋ = 0, φ₊ = 30°) gripping the hub ring, pumping from 1 mm out of the plane for {t_end} s: {} posture switches; the swing (half the normal excursion's peak to peak) grows from {:.2} mm in the first third of the run to {:.2} mm in the last. The energy above the loaded equilibrium is {e0:.3e} J at the start, {after_first:.3e} J just after the first switch ({:.2} ms: the spider switches at its first turning point, which the threads' ringing brings early; the dwell only spaces later switches) and {e1:.3e} J at the end (× {:.1} after the first switch). Averaged over the last third of the run it is {:.1} % the spider's kinetic energy, {:.1} % the threads' kinetic energy, {:.1} % their elastic energy and {:.1} % gravity's. Raw: [{prefix}network-pump-energy.csv]({prefix}network-pump-energy.csv).\n\n![pump energy]({prefix}network-pump-energy.png)\n",
         pump.switches,
-        e1 / e0,
+        swing0 * 1e3,
+        swing1 * 1e3,
+        pump.first_switch * 1e3,
+        e1 / after_first,
         100.0 * sh[0],
         100.0 * sh[1],
         100.0 * sh[2],
@@ -161,8 +183,9 @@ pub(super) fn markdown(
     );
     let _ = writeln!(
         s,
-        "What the data support: §3.1's pumping builds amplitude on this full web (× {:.0} in energy), but the spider's kinetic energy is only {:.1} % of what the switches put in; the threads' kinetic energy, {:.1} %, is the threads' own vibration (their mass, {:.2e} kg, is {:.1e} of the spider's, so only fast motion carries that much), and the elastic term holds both the swing's potential energy and that vibration's. If the swing shares its energy evenly between kinetic and potential over a cycle (a linear swing does), the swing holds ≈ {:.0} % and the threads' vibration the rest: each instantaneous posture switch (eq. 14: massless legs) jerks the gripped nodes by h(sin φ₊ − sin φ₋) and rings the threads, and without damping in the silk that energy stays there. One web, one posture pair, one undamped run: not a law for orb webs; Kelvin–Voigt damping (`Silk::damping`) would take the ringing out, and is not measured here.\n",
-        e1 / e0,
+        "What the data support: §3.1's pumping builds amplitude on this full web (× {:.1} in energy after the first switch, × {:.0} in the swing), but the spider's kinetic energy is only {:.1} % of what the switches put in; the threads' kinetic energy, {:.1} %, is the threads' own vibration (their mass, {:.2e} kg, is {:.1e} of the spider's, so only fast motion carries that much), and the elastic term holds both the swing's potential energy and that vibration's. If the swing shares its energy evenly between kinetic and potential over a cycle (a linear swing does), the swing holds ≈ {:.0} % and the threads' vibration the rest: each instantaneous posture switch (eq. 14: massless legs) jerks the gripped nodes by h(sin φ₊ − sin φ₋) and rings the threads, and without damping in the silk that energy stays there. One web, one posture pair, one undamped run: not a law for orb webs; Kelvin–Voigt damping (`Silk::damping`) would take the ringing out, and is not measured here.\n",
+        e1 / after_first,
+        swing1 / swing0,
         100.0 * sh[0],
         100.0 * sh[1],
         pump.thread_mass,
