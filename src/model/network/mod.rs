@@ -22,6 +22,8 @@
 //! - [`breaking`]: threads breaking during a run (the segment past its breaking strain).
 //! - [`step_bound`]: the explicit step an implicit treatment of the axial stiffness would
 //!   leave (the transverse waves' bound).
+//! - [`signals`]: a run's energy split between spider and threads, a thread's transverse
+//!   and axial wave speeds, a disturbance's arrival at a node (issue 19's (b) and (c)).
 //! - [`modes`]: natural frequencies and shapes (dense, or shift-invert Lanczos on a sparse
 //!   Cholesky), with each mode's in-plane share of kinetic energy.
 //!
@@ -37,6 +39,7 @@ pub mod modes;
 pub mod orb;
 pub mod prestress;
 pub mod radial;
+pub mod signals;
 pub mod silk;
 pub mod sparse;
 pub mod spider;
