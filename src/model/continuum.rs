@@ -80,6 +80,14 @@ impl ContinuumWeb {
         (squared_excess / (length + l0), length)
     }
 
+    /// The largest tension k{|Z − X| − ℓ₀}₊ of the hoop with the body at radius r, N per
+    /// radian of hoop (eq. 2 for the strands of appendix A): that of the strand opposite
+    /// the body (hoop angle θ = π), the longest.
+    pub fn largest_tension(&self, r: f64) -> f64 {
+        let (stretch, _) = self.strand_stretch(r, PI);
+        self.stiffness * stretch.max(0.0)
+    }
+
     /// Taut fraction (π − ψ)/π of the hoop at radius r (the `taut` CSV column).
     pub fn taut_fraction(&self, r: f64) -> f64 {
         (PI - self.slack_angle(r)) / PI

@@ -17,7 +17,7 @@ use crate::model::network::dynamics::{
 use crate::model::network::{ModeOptions, Modes, modes};
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
-use crate::record::view::{Fixed, Parameter, Pose, Strand, View};
+use crate::record::view::{Fixed, Parameter, Pose, Quantity, Series, Strand, View};
 use crate::scene::{self, NetworkScene, Overrides, RunSettings, SceneError};
 use crate::trajectory::{NetworkSample, Trajectory};
 use std::fmt::Write;
@@ -504,11 +504,22 @@ impl View<NetworkSample> for NetworkScene {
             pivot: None,
         }
     }
-    fn series_names(&self) -> Vec<String> {
+    fn columns(&self) -> Vec<Series> {
         vec![
-            "energy".to_string(),
-            "energy/kinetic".to_string(),
-            "tension/largest".to_string(),
+            Series::new("x", "spider x", Quantity::POSITION),
+            Series::new("y", "spider y", Quantity::POSITION),
+            Series::new("z", "spider z", Quantity::POSITION),
+            Series::new("vx", "dx/dt", Quantity::VELOCITY),
+            Series::new("vy", "dy/dt", Quantity::VELOCITY),
+            Series::new("vz", "dz/dt", Quantity::VELOCITY),
+            Series::new("phi", "leg posture φ", Quantity::ANGLE),
+        ]
+    }
+    fn own_series(&self) -> Vec<Series> {
+        vec![
+            Series::compared("energy", "above equilibrium", Quantity::ENERGY),
+            Series::new("energy/kinetic", "kinetic", Quantity::ENERGY),
+            Series::new("tension/largest", "largest segment", Quantity::TENSION),
         ]
     }
     fn series(&self, s: &NetworkSample) -> Vec<f64> {

@@ -10,7 +10,7 @@ use crate::feed::SampleFeed;
 use crate::model::shake;
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
-use crate::record::view::{Fixed, Parameter, Pose, Strand, View};
+use crate::record::view::{Fixed, Parameter, Pose, Quantity, Series, Strand, View};
 use crate::scene::{self, Overrides, RunSettings, SceneError, ShakeScene};
 use crate::trajectory::{RunEnd, ShakeSample, Trajectory};
 use std::fmt::Write;
@@ -406,11 +406,18 @@ impl View<ShakeSample> for ShakeScene {
             pivot: None,
         }
     }
-    fn series_names(&self) -> Vec<String> {
+    fn columns(&self) -> Vec<Series> {
         vec![
-            "energy".into(),
-            "tension/upper".into(),
-            "tension/lower".into(),
+            Series::new("x", "displacement x", Quantity::POSITION),
+            Series::new("vx", "dx/dt", Quantity::VELOCITY),
+            Series::new("phi", "leg angle φ to the vertical", Quantity::ANGLE),
+        ]
+    }
+    fn own_series(&self) -> Vec<Series> {
+        vec![
+            Series::compared("energy", "energy", Quantity::ENERGY),
+            Series::new("tension/upper", "upper strand", Quantity::TENSION),
+            Series::new("tension/lower", "lower strand", Quantity::TENSION),
         ]
     }
     fn series(&self, s: &ShakeSample) -> Vec<f64> {

@@ -10,7 +10,7 @@ use crate::feed::SampleFeed;
 use crate::model::vibrate::{self, StrandWeb, Web};
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
-use crate::record::view::{Circle, Fixed, Parameter, Pose, Strand, View};
+use crate::record::view::{Circle, Fixed, Parameter, Pose, Quantity, Series, Strand, View};
 use crate::scene::{self, Overrides, RunSettings, SceneError, VibrateScene};
 use crate::trajectory::{Trajectory, VibrateSample};
 use std::f64::consts::TAU;
@@ -454,17 +454,55 @@ impl View<VibrateSample> for VibrateScene {
             pivot: None,
         }
     }
-    fn series_names(&self) -> Vec<String> {
-        let mut names = vec!["energy".to_string()];
-        if let Web::Strands(w) = &self.web {
-            names.extend((1..=w.strand_count()).map(|j| format!("tension/strand_{j}")));
+    fn columns(&self) -> Vec<Series> {
+        let taut = match &self.web {
+            Web::Strands(_) => Series::new("taut", "taut strands", Quantity::TAUT_STRANDS),
+            Web::Continuum(_) => {
+                Series::new("taut", "taut fraction of the hoop", Quantity::TAUT_FRACTION)
+            }
+        };
+        vec![
+            Series::new("x", "x", Quantity::POSITION),
+            Series::new("y", "y", Quantity::POSITION),
+            Series::new("vx", "dx/dt", Quantity::VELOCITY),
+            Series::new("vy", "dy/dt", Quantity::VELOCITY),
+            taut,
+        ]
+    }
+    /// The energy; each strand's tension, or for the continuum web (appendix A) the net
+    /// force of eq. (23) and the largest tension per radian of the hoop.
+    fn own_series(&self) -> Vec<Series> {
+        let mut list = vec![Series::compared("energy", "energy", Quantity::ENERGY)];
+        match &self.web {
+            Web::Strands(w) => list.extend((1..=w.strand_count()).map(|j| {
+                Series::new(
+                    &format!("tension/strand_{j}"),
+                    &format!("strand {j}"),
+                    Quantity::TENSION,
+                )
+            })),
+            Web::Continuum(_) => list.extend([
+                Series::new("force/web", "net force of the web |F|", Quantity::FORCE),
+                Series::new(
+                    "tension/largest",
+                    "largest, opposite the body",
+                    Quantity::TENSION_PER_RADIAN,
+                ),
+            ]),
         }
-        names
+        list
     }
     fn series(&self, s: &VibrateSample) -> Vec<f64> {
         let mut values = vec![self.web.energy(s.x, s.y, s.vx, s.vy)];
-        if let Web::Strands(w) = &self.web {
-            values.extend((0..w.strand_count()).map(|j| w.tension(j, s.x, s.y)));
+        match &self.web {
+            Web::Strands(w) => {
+                values.extend((0..w.strand_count()).map(|j| w.tension(j, s.x, s.y)));
+            }
+            Web::Continuum(c) => {
+                // The force the ODE integrates (eq. 23, `Web::force`).
+                let [fx, fy] = self.web.force(s.x, s.y);
+                values.extend([fx.hypot(fy), c.largest_tension(s.x.hypot(s.y))]);
+            }
         }
         values
     }

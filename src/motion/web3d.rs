@@ -11,7 +11,7 @@ use crate::feed::SampleFeed;
 use crate::model::web3d;
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
-use crate::record::view::{Circle, Fixed, Parameter, Pose, Strand, View};
+use crate::record::view::{Circle, Fixed, Parameter, Pose, Quantity, Series, Strand, View};
 use crate::scene::{self, Overrides, RunSettings, SceneError, Web3dScene};
 use crate::trajectory::{Trajectory, Web3dSample};
 use std::fmt::Write;
@@ -362,14 +362,36 @@ impl View<Web3dSample> for Web3dScene {
             pivot: None,
         }
     }
-    fn series_names(&self) -> Vec<String> {
-        let mut names = vec![
-            "energy".to_string(),
-            "mode_energy/in_plane".to_string(),
-            "mode_energy/out_of_plane".to_string(),
+    fn columns(&self) -> Vec<Series> {
+        vec![
+            Series::new("x", "x", Quantity::POSITION),
+            Series::new("y", "y", Quantity::POSITION),
+            Series::new("z", "z, normal to the web", Quantity::POSITION),
+            Series::new("vx", "dx/dt", Quantity::VELOCITY),
+            Series::new("vy", "dy/dt", Quantity::VELOCITY),
+            Series::new("vz", "dz/dt", Quantity::VELOCITY),
+            Series::new("phi", "leg posture φ to the web", Quantity::ANGLE),
+            Series::new("taut", "taut strands", Quantity::TAUT_STRANDS),
+        ]
+    }
+    fn own_series(&self) -> Vec<Series> {
+        let mut list = vec![
+            Series::compared("energy", "total", Quantity::ENERGY),
+            Series::new("mode_energy/in_plane", "in-plane motion", Quantity::ENERGY),
+            Series::new(
+                "mode_energy/out_of_plane",
+                "normal motion",
+                Quantity::ENERGY,
+            ),
         ];
-        names.extend((1..=self.params.strand_count()).map(|j| format!("tension/strand_{j}")));
-        names
+        list.extend((1..=self.params.strand_count()).map(|j| {
+            Series::new(
+                &format!("tension/strand_{j}"),
+                &format!("strand {j}"),
+                Quantity::TENSION,
+            )
+        }));
+        list
     }
     fn series(&self, s: &Web3dSample) -> Vec<f64> {
         let p = &self.params;

@@ -10,7 +10,14 @@ use crate::feed::SampleFeed;
 use crate::model::whirl::{self, Formulation};
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
-use crate::record::view::{Circle, Fixed, Parameter, Pose, View};
+use crate::record::view::{Circle, Fixed, Parameter, Pose, Quantity, Series, View};
+
+/// The Jacobi integral per unit mass, J/kg ([`whirl::WhirlParams::jacobi`]): the first
+/// integral the whirl's plots compare between the solvers.
+const JACOBI: Quantity = Quantity {
+    name: "Jacobi integral",
+    unit: "J/kg",
+};
 use crate::scene::{self, Overrides, RunSettings, SceneError, WhirlScene};
 use crate::trajectory::{Solver, Trajectory, WhirlSample};
 use std::fmt::Write;
@@ -352,11 +359,23 @@ impl View<WhirlSample> for WhirlScene {
             pivot: Some(pivot),
         }
     }
-    fn series_names(&self) -> Vec<String> {
+    fn columns(&self) -> Vec<Series> {
         vec![
-            "state/theta_dot".into(),
-            "state/zeta_dot".into(),
-            "jacobi".into(),
+            Series::new("x", "body x", Quantity::POSITION),
+            Series::new("y", "body y", Quantity::POSITION),
+            Series::new("z", "body height z", Quantity::POSITION),
+            Series::new("theta", "leg angle θ to the vertical", Quantity::ANGLE),
+            Series::new("zeta", "azimuth ζ behind the pivot", Quantity::ANGLE),
+            // The pivot's path is prescribed (b cos ωt, b sin ωt): drawn, not plotted.
+            Series::unplotted("pivot_x", "pivot x", Quantity::POSITION),
+            Series::unplotted("pivot_y", "pivot y", Quantity::POSITION),
+        ]
+    }
+    fn own_series(&self) -> Vec<Series> {
+        vec![
+            Series::new("state/theta_dot", "dθ/dt", Quantity::ANGULAR_RATE),
+            Series::new("state/zeta_dot", "dζ/dt", Quantity::ANGULAR_RATE),
+            Series::compared("jacobi", "Jacobi integral", JACOBI),
         ]
     }
     fn series(&self, s: &WhirlSample) -> Vec<f64> {

@@ -27,7 +27,10 @@ pub use atomic::{
     resolve_target, same_file, same_file_handle, stdout_alias, write_atomic,
 };
 pub use error::RecordError;
-pub use layout::{Plot, PlotLine, plots, series_names, series_values};
+pub use layout::{
+    Camera, Corner, Plot, PlotLine, camera, legend_corner, plots, series, series_names,
+    series_values,
+};
 pub use run::{FollowedRun, RecordedRun};
 pub use schedule::{DEFAULT_LOG_HZ, LogSchedule, logged_count, logged_indices};
 pub use style::{

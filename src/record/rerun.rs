@@ -14,7 +14,7 @@
 
 use super::atomic::AtomicFile;
 use super::error::RecordError;
-use super::layout::{PlotLine, plots, series_names, series_values};
+use super::layout::{Corner, PlotLine, camera, plots, series, series_values};
 use super::run::{FollowedRun, RecordedRun};
 use super::style::{
     BODY_COLOR, GHOST_COLOR, LEG_COLOR, PIVOT_COLOR, TRAIL_COLOR, tension_color, trail,
@@ -24,7 +24,7 @@ use super::view::ParameterValue;
 use super::view::View;
 use crate::feed::SampleFeed;
 use crate::trajectory::{RunEnd, Sample, Solver, Trajectory};
-use ::rerun::blueprint::components::PanelState;
+use ::rerun::blueprint::components::{Corner2D, Eye3DKind, PanelState};
 use ::rerun::blueprint::{
     Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
     Spatial3DView, TimePanel, TimeSeriesView, Vertical,
@@ -32,6 +32,7 @@ use ::rerun::blueprint::{
 use ::rerun::external::re_build_info::CrateVersion;
 use ::rerun::external::re_log_encoding::{EncodeError, Encoder, EncodingOptions};
 use ::rerun::external::re_log_types::LogMsg;
+use ::rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, PlotLegend};
 use ::rerun::sink::{GrpcSink, LogSink, SinkFlushError};
 use ::rerun::{
     AnyValues, LineStrips3D, Points3D, RecordingStream, RecordingStreamBuilder, Scalars,
@@ -308,13 +309,16 @@ pub fn write_following<S: Sample>(
 
 /// The messages of the default blueprint (its store and the command that makes it the
 /// application's default), without a recording: logged through a throw-away in-memory
-/// stream, of which only the blueprint store's messages are kept.
+/// stream, of which only the blueprint store's messages are kept. The views' properties
+/// the Rust SDK has no setter for (the plots' legends, the 3D view's camera) are logged to
+/// the same blueprint store, before the command that activates it.
 fn blueprint_messages<S: Sample>(run: &RecordedRun<S>) -> Result<Vec<LogMsg>, RecordError> {
     let (carrier, storage) = RecordingStreamBuilder::new(APPLICATION_ID)
         .enabled(true)
         .memory()
         .map_err(rerun_error)?;
-    blueprint(run)
+    let (blueprint, properties) = blueprint(run);
+    blueprint
         .send(
             &carrier,
             BlueprintActivation {
@@ -326,22 +330,86 @@ fn blueprint_messages<S: Sample>(run: &RecordedRun<S>) -> Result<Vec<LogMsg>, Re
             },
         )
         .map_err(rerun_error)?;
-    let messages: Vec<LogMsg> = storage
+    let mut messages: Vec<LogMsg> = storage
         .take()
         .into_iter()
         .filter(|m| m.store_id().is_blueprint())
         .collect();
     drop(carrier);
+    let Some(store) = messages.first().map(|m| m.store_id().clone()) else {
+        return Ok(messages);
+    };
+    let at = messages
+        .iter()
+        .position(|m| matches!(m, LogMsg::BlueprintActivationCommand(_)))
+        .unwrap_or(messages.len());
+    let extra = property_messages(&store, &properties)?;
+    messages.splice(at..at, extra);
+    Ok(messages)
+}
+
+/// A view property of the blueprint: an archetype at `<view's blueprint path>/<name>`, as
+/// the Python SDK logs `plot_legend=` and `eye_controls=` (the Rust SDK's setter for them
+/// is crate-private in 0.36).
+struct ViewProperty {
+    path: String,
+    batches: Vec<::rerun::SerializedComponentBatch>,
+}
+
+impl ViewProperty {
+    fn new(view: &ContainerLike, name: &str, archetype: &dyn ::rerun::AsComponents) -> Self {
+        let base = match view {
+            ContainerLike::View(v) => v.blueprint_path().to_string(),
+            _ => String::new(),
+        };
+        Self {
+            path: format!("{base}/{name}"),
+            batches: archetype.as_serialized_batches(),
+        }
+    }
+}
+
+/// `properties` as chunks of the blueprint store `store`, on its `blueprint` timeline.
+fn property_messages(
+    store: &::rerun::external::re_log_types::StoreId,
+    properties: &[ViewProperty],
+) -> Result<Vec<LogMsg>, RecordError> {
+    let (stream, storage) = RecordingStreamBuilder::new(APPLICATION_ID)
+        .enabled(true)
+        .blueprint()
+        .memory()
+        .map_err(rerun_error)?;
+    // As the SDK's own blueprint stream: no wall-clock times in the file.
+    stream.set_log_time_enabled(false);
+    stream.set_log_tick_enabled(false);
+    stream.set_time_sequence("blueprint", 0);
+    for property in properties {
+        stream
+            .log_serialized_batches(property.path.as_str(), false, property.batches.clone())
+            .map_err(rerun_error)?;
+    }
+    stream.flush_blocking().map_err(rerun_error)?;
+    let messages = storage
+        .take()
+        .into_iter()
+        .filter_map(|m| match m {
+            LogMsg::ArrowMsg(_, chunk) => Some(LogMsg::ArrowMsg(store.clone(), chunk)),
+            _ => None,
+        })
+        .collect();
+    drop(stream);
     Ok(messages)
 }
 
 /// Title of the 3D view of the default layout.
 pub const SCENE_VIEW_TITLE: &str = "3D scene";
 
-/// The default layout: the 3D scene, two thirds of the width, beside a column of the
-/// plots ([`plots`]); the side panels collapsed so the scene is large; the time
-/// panel on `sim_time`.
-fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
+/// The default layout: the 3D scene, two thirds of the width, looking at the whole scene
+/// ([`camera`]), beside a column of the plots ([`plots`]), each legend in its corner or
+/// hidden; the side panels collapsed so the scene is large; the time panel on `sim_time`.
+/// With it, the view properties to log into its store.
+fn blueprint<S: Sample>(run: &RecordedRun<S>) -> (Blueprint, Vec<ViewProperty>) {
+    let mut properties = Vec::new();
     let plots = plots(run)
         .into_iter()
         .map(|plot| {
@@ -349,7 +417,7 @@ fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
             let mut contents: Vec<String> = Vec::new();
             for line in &plot.lines {
                 let path = match line {
-                    PlotLine::Series { solver, name } => {
+                    PlotLine::Series { solver, name, .. } => {
                         format!("/plots/{solver}/{}", series_entity(name))
                     }
                     PlotLine::PositionError => "/plots/error/position".to_string(),
@@ -358,19 +426,39 @@ fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
                     contents.push(path);
                 }
             }
-            TimeSeriesView::new(plot.title)
+            let view: ContainerLike = TimeSeriesView::new(plot.title)
                 .with_contents(contents)
-                .into()
+                .into();
+            let legend = match plot.legend {
+                None => PlotLegend::new().with_visible(false),
+                Some(corner) => PlotLegend::new()
+                    .with_visible(true)
+                    .with_corner(match corner {
+                        Corner::LeftTop => Corner2D::LeftTop,
+                        Corner::RightTop => Corner2D::RightTop,
+                        Corner::LeftBottom => Corner2D::LeftBottom,
+                        Corner::RightBottom => Corner2D::RightBottom,
+                    }),
+            };
+            properties.push(ViewProperty::new(&view, "PlotLegend", &legend));
+            view
         })
         .collect::<Vec<ContainerLike>>();
-    Blueprint::new(
-        Horizontal::new([
-            Spatial3DView::new(SCENE_VIEW_TITLE)
-                .with_origin("/world")
-                .into(),
-            Vertical::new(plots).into(),
-        ])
-        .with_column_shares([2.0, 1.0]),
+    let scene: ContainerLike = Spatial3DView::new(SCENE_VIEW_TITLE)
+        .with_origin("/world")
+        .into();
+    let eye = camera(run);
+    properties.push(ViewProperty::new(
+        &scene,
+        "EyeControls3D",
+        &EyeControls3D::new()
+            .with_kind(Eye3DKind::Orbital)
+            .with_position(f32x3(eye.eye))
+            .with_look_target(f32x3(eye.target))
+            .with_eye_up(f32x3(eye.up)),
+    ));
+    let blueprint = Blueprint::new(
+        Horizontal::new([scene, Vertical::new(plots).into()]).with_column_shares([2.0, 1.0]),
     )
     .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
@@ -378,7 +466,8 @@ fn blueprint<S: Sample>(run: &RecordedRun<S>) -> Blueprint {
         TimePanel::new()
             .with_timeline("sim_time")
             .with_state(PanelState::Collapsed),
-    )
+    );
+    (blueprint, properties)
 }
 
 fn f32x3(p: [f64; 3]) -> [f32; 3] {
@@ -536,7 +625,8 @@ pub fn series_entity(name: &str) -> &str {
 }
 
 /// Every series as one column each: far cheaper than a row per sample. Series sharing an
-/// entity ([`series_entity`]) are its instances, in the view's order, each named.
+/// entity ([`series_entity`]) are its instances, in the view's order, each named by its
+/// label ([`series`]).
 fn log_series<S: Sample>(
     rec: &RecordingStream,
     view: &dyn View<S>,
@@ -544,7 +634,8 @@ fn log_series<S: Sample>(
     indices: &[usize],
 ) -> Result<(), ::rerun::RecordingStreamError> {
     let solver = trajectory.solver.name();
-    let names = series_names(view);
+    let described = series(view);
+    let names: Vec<&String> = described.iter().map(|s| &s.name).collect();
     let rows: Vec<Vec<f64>> = indices
         .iter()
         .map(|&k| series_values(view, &trajectory.samples[k]))
@@ -560,9 +651,10 @@ fn log_series<S: Sample>(
     }
     for (entity, columns) in &entities {
         let path = format!("plots/{solver}/{entity}");
-        let labels = columns.iter().map(|&c| {
-            let label = names[c].rsplit('/').next().unwrap_or(&names[c]);
-            format!("{label} ({solver})")
+        // In words; the solver named where the plot has every solver's line.
+        let labels = columns.iter().map(|&c| match described[c].compared {
+            true => format!("{} ({solver})", described[c].label),
+            false => described[c].label.clone(),
         });
         rec.log_static(path.as_str(), &SeriesLines::new().with_names(labels))?;
         for start in (0..indices.len()).step_by(SERIES_ROWS_PER_CHUNK) {

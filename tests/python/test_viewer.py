@@ -40,19 +40,37 @@ WIDTH, HEIGHT = 1600, 900
 # Seconds to wait for the viewer to load the recording and lay it out (SwiftShader is
 # slow: a few seconds for these files on 2 cores).
 LOAD_TIMEOUT = float(os.environ.get("WEBDYN_VIEWER_TIMEOUT", "120"))
+# Seconds between the layout showing and the last screenshot: the viewer goes on loading
+# the recording's data after laying it out (the engine's series come last). Longer when
+# the screenshots are kept (WEBDYN_UPDATE_SCREENSHOTS=1), so every plot is full.
+SETTLE = float(os.environ.get(
+    "WEBDYN_VIEWER_SETTLE", "30" if os.environ.get("WEBDYN_UPDATE_SCREENSHOTS") == "1" else "3"))
 
-# (command, arguments, titles the default layout must show). A motion's views come from
-# its series (src/record/rerun.rs, `plot_views`): the drawn solver's state, the ungrouped
-# series of both solvers, each further group, the engine − ODE error.
+# (case, command, arguments, titles the default layout must show). A motion's plots come
+# from its series (src/record/layout.rs, `plots`): one per quantity, titled with the
+# solvers, the quantity and its unit, then the engine − ODE error.
+ERROR = "engine vs ODE position error (m)"
 CASES = [
-    ("shake", [], ["3D scene", "engine state", "energy (ode, engine)",
-                   "engine tension (N)", "engine vs ODE position error (m)"]),
-    ("whirl", [], ["3D scene", "engine state", "jacobi (ode, engine)",
-                   "engine vs ODE position error (m)"]),
-    ("vibrate", [], ["3D scene", "engine state", "energy (ode, engine)",
-                     "engine tension (N)", "engine vs ODE position error (m)"]),
-    ("web3d", ["--t-end", "0.5"], ["3D scene", "engine state", "energy (ode, engine)",
-                                   "engine tension (N)", "engine vs ODE position error (m)"]),
+    ("shake", "shake", [], ["3D scene", "engine: position (m)", "engine: velocity (m/s)",
+                            "engine: angle (rad)", "ode, engine: energy (J)",
+                            "engine: tension (N)", ERROR]),
+    ("whirl", "whirl", [], ["3D scene", "engine: position (m)", "engine: angle (rad)",
+                            "engine: angular rate (rad/s)",
+                            "ode, engine: Jacobi integral (J/kg)", ERROR]),
+    ("vibrate", "vibrate", [], ["3D scene", "engine: position (m)", "engine: velocity (m/s)",
+                                "engine: taut strands (count)", "ode, engine: energy (J)",
+                                "engine: tension (N)", ERROR]),
+    ("continuum", "vibrate", ["--scene", str(REPO / "scenes" / "continuum.toml")],
+     ["3D scene", "ode: position (m)", "ode: velocity (m/s)", "ode: taut fraction (fraction)",
+      "ode: energy (J)", "ode: force (N)", "ode: tension (N/rad)"]),
+    ("web3d", "web3d", ["--t-end", "0.5"], ["3D scene", "engine: position (m)",
+                                            "engine: velocity (m/s)", "engine: angle (rad)",
+                                            "engine: taut strands (count)",
+                                            "ode, engine: energy (J)", "engine: tension (N)",
+                                            ERROR]),
+    ("network", "network", [], ["3D scene", "engine: position (m)", "engine: velocity (m/s)",
+                                "engine: angle (rad)", "ode, engine: energy (J)",
+                                "engine: tension (N)", ERROR]),
 ]
 
 
@@ -93,11 +111,28 @@ def ocr_words(png: Path) -> list[Word]:
     return max((ocr_words_at(png, scale) for scale in (3, 2, 4)), key=len)
 
 
-def ocr_words_at(png: Path, scale: int) -> list[Word]:
-    """Words tesseract reads in the screenshot enlarged `scale` times."""
+def text_only(png: Path):
+    """The screenshot in grey with every coloured pixel white: the plotted lines, the
+    strands and the 3D scene's tinted background are coloured, the titles and labels grey
+    or black. Tesseract's page segmentation read dense plots as text and lost the titles
+    and the time panel's `sim_time` among them (the network's screenshot: a web of
+    coloured strands filling the 3D view; a whirl screenshot read 62 garbled words at 2x
+    and none of its titles, and all of them with the coloured pixels whitened)."""
+    import numpy as np
     from PIL import Image
 
-    image = Image.open(png).convert("L")
+    rgb = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    grey = rgb.mean(axis=2)
+    grey[rgb.max(axis=2) - rgb.min(axis=2) > 40] = 255
+    return Image.fromarray(grey.astype("uint8"))
+
+
+def ocr_words_at(png: Path, scale: int) -> list[Word]:
+    """Words tesseract reads in the screenshot's text (`text_only`) enlarged `scale`
+    times."""
+    from PIL import Image
+
+    image = text_only(png)
     big = png.with_suffix(".ocr.png")
     image.resize((image.width * scale, image.height * scale), Image.LANCZOS).save(big)
     result = subprocess.run(
@@ -214,7 +249,7 @@ def open_in_viewer(rrd: Path, titles: list[str], folder: Path) -> tuple[Path, li
             problems = layout_problems(ocr_words(shot), titles)
             if not problems:
                 # One more frame: the plots and the scene settle after the layout.
-                time.sleep(3)
+                time.sleep(SETTLE)
                 browser.shot(shot)
                 problems = layout_problems(ocr_words(shot), titles)
                 if not problems:
@@ -241,11 +276,11 @@ def tools() -> None:
                     "npm ci --prefix tests/viewer)")
 
 
-@pytest.mark.parametrize("command,args,titles", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("case,command,args,titles", CASES, ids=[c[0] for c in CASES])
 def test_rerun_web_viewer_opens_the_recording_on_its_default_layout(
-    tools, tmp_path: Path, command: str, args: list[str], titles: list[str]
+    tools, tmp_path: Path, case: str, command: str, args: list[str], titles: list[str]
 ) -> None:
-    rrd = tmp_path / f"{command}.rrd"
+    rrd = tmp_path / f"{case}.rrd"
     run = subprocess.run(
         [str(binary(command)), *args, "--rrd", str(rrd), "--mcap", str(tmp_path / "x.mcap")],
         cwd=tmp_path, capture_output=True, text=True, check=False,
@@ -254,18 +289,18 @@ def test_rerun_web_viewer_opens_the_recording_on_its_default_layout(
     shot, problems = open_in_viewer(rrd, titles, tmp_path)
     if os.environ.get("WEBDYN_UPDATE_SCREENSHOTS") == "1":
         SCREENSHOT_DIR.mkdir(parents=True, exist_ok=True)
-        shutil.copy(shot, SCREENSHOT_DIR / f"{command}.png")
+        shutil.copy(shot, SCREENSHOT_DIR / f"{case}.png")
     words = " ".join(w.text for w in ocr_words(shot))
     assert not problems, f"{problems}; screenshot {shot}; OCR read: {words}"
 
 
 if __name__ == "__main__":
-    # Check a given file: python3 tests/python/test_viewer.py COMMAND FILE.rrd OUT_FOLDER
-    # (the CASES titles of COMMAND); exit 1 with what is missing if the layout is not on
+    # Check a given file: python3 tests/python/test_viewer.py CASE FILE.rrd OUT_FOLDER
+    # (the CASES titles of CASE); exit 1 with what is missing if the layout is not on
     # screen.
-    command, rrd_path, out = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
+    case, rrd_path, out = sys.argv[1], Path(sys.argv[2]), Path(sys.argv[3])
     out.mkdir(parents=True, exist_ok=True)
-    (expected,) = [titles for c, _, titles in CASES if c == command]
+    (expected,) = [titles for c, _, _, titles in CASES if c == case]
     shot, problems = open_in_viewer(rrd_path.resolve(), expected, out)
     print(f"screenshot: {shot}")
     print("OCR read:", " ".join(w.text for w in ocr_words(shot)))

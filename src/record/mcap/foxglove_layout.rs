@@ -116,9 +116,13 @@ pub fn foxglove_layout<S: Sample>(run: &RecordedRun<S>) -> Value {
             .iter()
             .map(|line| {
                 let (value, label) = match line {
-                    PlotLine::Series { solver, name } => (
+                    PlotLine::Series {
+                        solver,
+                        name,
+                        label,
+                    } => (
                         format!("/{solver}/state.{}", name.replace('/', ".")),
-                        format!("{} ({solver})", name.rsplit('/').next().unwrap_or(name)),
+                        label.clone(),
                     ),
                     PlotLine::PositionError => (
                         "/error.position_error".to_string(),
