@@ -264,11 +264,12 @@ impl MotionFn for Framed<'_> {
                 check(strand.anchor, "strand end");
             }
         }
-        // The line of sight is never in the plane of a flat scene (a web seen edge-on):
-        // at least 30° out of it when the scene is flat.
+        // The line of sight is never in the plane of a web in z = 0 (a web seen edge-on):
+        // at least 25° out of it (30° for a flat scene, ~29° from the three-quarter view of
+        // a scene whose body leaves the plane).
         let normal_z = axis[2].abs();
         let flat_z = fixed.anchors.iter().all(|a| a[2].abs() < 1e-9) && !fixed.anchors.is_empty();
-        if flat_z && normal_z < 30f64.to_radians().sin() {
+        if flat_z && normal_z < 25f64.to_radians().sin() {
             outside.push(format!(
                 "a web in z = 0 seen from {normal_z:.2} out of its plane"
             ));
