@@ -17,7 +17,7 @@ use crate::model::network::dynamics::{
 use crate::model::network::{ModeOptions, Modes, modes};
 use crate::ode::OdeSettings;
 use crate::outcome::Outcome;
-use crate::record::view::{Fixed, Parameter, Pose, Strand, View};
+use crate::record::view::{Fixed, Parameter, Pose, Quantity, Series, Strand, View};
 use crate::scene::{self, NetworkScene, Overrides, RunSettings, SceneError};
 use crate::trajectory::{NetworkSample, Trajectory};
 use std::fmt::Write;
@@ -524,19 +524,34 @@ impl View<NetworkSample> for NetworkScene {
             pivot: None,
         }
     }
-    fn series_names(&self) -> Vec<String> {
+    fn columns(&self) -> Vec<Series> {
+        vec![
+            Series::new("x", "spider x", Quantity::POSITION),
+            Series::new("y", "spider y", Quantity::POSITION),
+            Series::new("z", "spider z", Quantity::POSITION),
+            Series::new("vx", "dx/dt", Quantity::VELOCITY),
+            Series::new("vy", "dy/dt", Quantity::VELOCITY),
+            Series::new("vz", "dz/dt", Quantity::VELOCITY),
+            Series::new("phi", "leg posture φ", Quantity::ANGLE),
+        ]
+    }
+    fn own_series(&self) -> Vec<Series> {
         // `kinetic_energy`, not `energy/kinetic`: a series is a field of the MCAP's state
         // message, and `energy` cannot be both the total's number and a group's object
         // (the message had the key twice and Foxglove's plot of the total found an object).
-        let mut names = vec![
-            "energy".to_string(),
-            "kinetic_energy".to_string(),
-            "tension/largest".to_string(),
+        let mut series = vec![
+            Series::compared("energy", "above equilibrium", Quantity::ENERGY),
+            Series::new("kinetic_energy", "kinetic", Quantity::ENERGY),
+            Series::new("tension/largest", "largest segment", Quantity::TENSION),
         ];
         if self.model.can_break() {
-            names.push("threads/broken".to_string());
+            series.push(Series::new(
+                "threads/broken",
+                "broken threads",
+                Quantity::BROKEN_THREADS,
+            ));
         }
-        names
+        series
     }
     fn series(&self, s: &NetworkSample) -> Vec<f64> {
         let (k, v) = sample_energy(&self.model, s);
