@@ -364,6 +364,13 @@ fn check(case: &str, bytes: &[u8], text: &str) -> Value {
             continue;
         };
         for (group, node) in properties {
+            // `state` is the sample's columns, of which the drawing plots what moves freely
+            // (the whirl's pivot x, y follow the drive: drawn in the 3D scene, not
+            // plotted); every other group is a set of instances (the strands' tensions)
+            // that a plot must show whole.
+            if group == "state" {
+                continue;
+            }
             let Some(members) = node["properties"].as_object() else {
                 continue;
             };
@@ -422,9 +429,9 @@ fn every_runs_layout_names_only_and_all_of_what_its_file_has() {
             if command == "vibrate" {
                 let strands = match extra {
                     ["--strings", "6"] => 6,
-                    // The continuum's drawing plots its tension density at the strands
-                    // it draws, none as a series.
-                    ["--strings", "inf"] => 0,
+                    // The continuum's hoop plots one tension series, the largest
+                    // (per radian, the strand opposite the body), not one per strand.
+                    ["--strings", "inf"] => 1,
                     _ => 3,
                 };
                 assert_eq!(tension_lines(&layout), strands, "{case}");
