@@ -566,7 +566,9 @@ fn a_force_history_drives_the_web_in_both_solvers() {
     let k = m * omega * omega;
     let f0 = 5e-7 * k; // 1 µm peak: linear (the strings are ~0.1 m)
     let half = std::f64::consts::PI / omega;
-    let csv = "/tmp/netfeat/prey.csv";
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("prey.csv");
+    let csv = csv.to_str().unwrap();
     std::fs::write(
         csv,
         format!("t,fx,fy,fz,note\n0,0,0,{f0:e},on\n{half:e},0,0,{f0:e},off\n"),

@@ -268,7 +268,16 @@ impl MotionFn for Framed<'_> {
         // at least 25° out of it (30° for a flat scene, ~29° from the three-quarter view of
         // a scene whose body leaves the plane).
         let normal_z = axis[2].abs();
-        let flat_z = fixed.anchors.iter().all(|a| a[2].abs() < 1e-9) && !fixed.anchors.is_empty();
+        // A web: anchors in z = 0 that span the plane (a single strand's two anchors, as
+        // §2.2's strand as a network, are a line, seen from any side but along it).
+        let spans_plane = fixed.anchors.iter().any(|a| {
+            fixed.anchors.iter().any(|b| {
+                let (u, v) = ([b[0] - a[0], b[1] - a[1]], fixed.anchors[0]);
+                let w = [v[0] - a[0], v[1] - a[1]];
+                (u[0] * w[1] - u[1] * w[0]).abs() > 1e-12
+            })
+        });
+        let flat_z = fixed.anchors.iter().all(|a| a[2].abs() < 1e-9) && spans_plane;
         if flat_z && normal_z < 25f64.to_radians().sin() {
             outside.push(format!(
                 "a web in z = 0 seen from {normal_z:.2} out of its plane"

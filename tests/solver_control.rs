@@ -269,7 +269,7 @@ fn events_list_the_whirls_contacts_with_the_web_of_both_solvers() {
     let events = Table::read(&dir.path().join("ev.csv"));
     assert_eq!(
         events.header.join(","),
-        "t,solver,kind,x,y,z,phi_before,phi_after,contact_end,max_height,strand"
+        "t,solver,kind,x,y,z,phi_before,phi_after,contact_end,max_height,strand,thread,segment,strain"
     );
     let summary = json(&dir.path().join("w.json"));
     let dt = 1e-3;

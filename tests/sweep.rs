@@ -706,3 +706,78 @@ fn parquet_tables_from_a_run_and_from_merged_shards_are_equal() {
         assert!(!out.exists());
     }
 }
+
+/// Every spec shipped in `sweeps/` is a valid grid for its motion (keys, values, measures),
+/// the network's included: a spec that drifted from its scene keys would fail only when a
+/// user ran it.
+#[test]
+fn every_shipped_spec_is_accepted() {
+    let mut specs: Vec<PathBuf> = std::fs::read_dir(repo("sweeps"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    specs.sort();
+    assert!(specs.iter().any(|p| p.ends_with("network-radials.toml")));
+    assert!(specs.iter().any(|p| p.ends_with("network-pump.toml")));
+    for spec in &specs {
+        if let Err(e) = webdyn::sweep::load(spec) {
+            panic!("{}: {e}", spec.display());
+        }
+    }
+}
+
+/// Before: no sweep spec for the whole web. `sweeps/network-radials.toml` runs, and its row
+/// at 8 radials — the default orb web — has the lowest frequency that `network --modes 1`
+/// computes for the default scene through its own path (the modes CSV).
+#[test]
+fn the_network_radials_spec_runs_and_agrees_with_the_network_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("radials.csv");
+    run_to(&repo("sweeps/network-radials.toml"), &out, &[]);
+    let mut table = csv::Reader::from_path(&out).unwrap();
+    let headers = table.headers().unwrap().clone();
+    let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    let (radials, mode, sag, ok) = (
+        col("network.radials"),
+        col("first_mode_hz"),
+        col("hub_sag_m"),
+        col("status"),
+    );
+    let rows: Vec<csv::StringRecord> = table.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 5);
+    for row in &rows {
+        assert_eq!(&row[ok], "ok", "{row:?}");
+        let sag: f64 = row[sag].parse().unwrap();
+        assert!(sag > 0.0 && sag < 0.01, "{row:?}");
+    }
+    let eight = rows
+        .iter()
+        .find(|r| r[radials].parse::<f64>() == Ok(8.0))
+        .unwrap();
+    let swept: f64 = eight[mode].parse().unwrap();
+    let modes = dir.path().join("modes.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_network"))
+        .args([
+            "--solver",
+            "ode",
+            "--t-end",
+            "0.02",
+            "--no-record",
+            "--modes",
+            "1",
+        ])
+        .arg("--modes-csv")
+        .arg(&modes)
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let mut m = csv::Reader::from_path(&modes).unwrap();
+    let first = m.records().next().unwrap().unwrap();
+    let direct: f64 = first[1].parse().unwrap();
+    assert!(
+        (swept - direct).abs() <= 1e-9 * direct,
+        "sweep {swept} Hz, network --modes {direct} Hz"
+    );
+}
